@@ -1,0 +1,112 @@
+#include "client/cli_args.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+
+namespace cave {
+
+void CliArgs::AddValue(const std::string& name, const std::string& help) {
+  specs_[name] = Spec{true, help};
+  order_.emplace_back(name, Spec{true, help});
+}
+
+void CliArgs::AddSwitch(const std::string& name, const std::string& help) {
+  specs_[name] = Spec{false, help};
+  order_.emplace_back(name, Spec{false, help});
+}
+
+bool CliArgs::Parse(int argc, char** argv, int first, std::string* error) {
+  for (int i = first; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.rfind("--", 0) != 0) {
+      *error = "unexpected argument '" + arg + "'";
+      return false;
+    }
+    const std::string name = arg.substr(2);
+    const auto it = specs_.find(name);
+    if (it == specs_.end()) {
+      *error = "unknown flag '" + arg + "'";
+      return false;
+    }
+    if (!it->second.takes_value) {
+      values_[name] = "";
+      continue;
+    }
+    if (i + 1 >= argc) {
+      *error = "flag '" + arg + "' needs a value";
+      return false;
+    }
+    values_[name] = argv[++i];
+  }
+  return true;
+}
+
+std::optional<std::string> CliArgs::Value(const std::string& name) const {
+  const auto it = values_.find(name);
+  if (it == values_.end()) return std::nullopt;
+  return it->second;
+}
+
+bool CliArgs::GetInt(const std::string& name, int fallback, int* out, std::string* error) const {
+  const auto v = Value(name);
+  if (!v) {
+    *out = fallback;
+    return true;
+  }
+  int value = 0;
+  const auto [ptr, ec] = std::from_chars(v->data(), v->data() + v->size(), value);
+  if (ec != std::errc() || ptr != v->data() + v->size()) {
+    *error = "--" + name + " expects a whole number, got '" + *v + "'";
+    return false;
+  }
+  *out = value;
+  return true;
+}
+
+bool CliArgs::GetUint64(const std::string& name, uint64_t fallback, uint64_t* out,
+                        std::string* error) const {
+  const auto v = Value(name);
+  if (!v) {
+    *out = fallback;
+    return true;
+  }
+  uint64_t value = 0;
+  const auto [ptr, ec] = std::from_chars(v->data(), v->data() + v->size(), value);
+  if (ec != std::errc() || ptr != v->data() + v->size()) {
+    *error = "--" + name + " expects a non-negative whole number, got '" + *v + "'";
+    return false;
+  }
+  *out = value;
+  return true;
+}
+
+bool CliArgs::GetDouble(const std::string& name, double fallback, double* out,
+                        std::string* error) const {
+  const auto v = Value(name);
+  if (!v) {
+    *out = fallback;
+    return true;
+  }
+  // strtod accepts "inf"/"nan"; both are rejected below.
+  char* end = nullptr;
+  const double value = std::strtod(v->c_str(), &end);
+  if (v->empty() || end != v->c_str() + v->size() || !std::isfinite(value)) {
+    *error = "--" + name + " expects a finite number, got '" + *v + "'";
+    return false;
+  }
+  *out = value;
+  return true;
+}
+
+std::string CliArgs::Help() const {
+  std::string out;
+  for (const auto& [name, spec] : order_) {
+    std::string left = "  --" + name + (spec.takes_value ? " VALUE" : "");
+    if (left.size() < 28) left.resize(28, ' ');
+    out += left + " " + spec.help + "\n";
+  }
+  return out;
+}
+
+}  // namespace cave

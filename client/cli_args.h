@@ -1,0 +1,47 @@
+// A small command-line flag parser for the client's subcommands: `--name value` and
+// boolean `--name` flags, each declared up front, with clear messages for unknown
+// flags, missing values and malformed numbers.
+//
+// Thread safety: none needed (used from main only).
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace cave {
+
+class CliArgs {
+ public:
+  // Declares a flag taking a value (`--name VALUE`) or a switch (`--name`).
+  void AddValue(const std::string& name, const std::string& help);
+  void AddSwitch(const std::string& name, const std::string& help);
+
+  // Parses argv[first..argc). On failure returns false and sets *error.
+  bool Parse(int argc, char** argv, int first, std::string* error);
+
+  bool Has(const std::string& name) const { return values_.count(name) != 0; }
+  std::optional<std::string> Value(const std::string& name) const;
+
+  // Typed getters: `fallback` if the flag is absent; false with *error if present but
+  // malformed (not a whole number / finite number).
+  bool GetInt(const std::string& name, int fallback, int* out, std::string* error) const;
+  bool GetDouble(const std::string& name, double fallback, double* out, std::string* error) const;
+  bool GetUint64(const std::string& name, uint64_t fallback, uint64_t* out,
+                 std::string* error) const;
+
+  // "  --name VALUE   help" lines for usage text.
+  std::string Help() const;
+
+ private:
+  struct Spec {
+    bool takes_value;
+    std::string help;
+  };
+  std::vector<std::pair<std::string, Spec>> order_;
+  std::map<std::string, Spec> specs_;
+  std::map<std::string, std::string> values_;
+};
+
+}  // namespace cave

@@ -1,0 +1,48 @@
+// 3D simplex noise (Perlin 2001; Gustavson 2005, "Simplex noise demystified"; thesis
+// 2.7.1.2 and Figs. 3.28/3.29): the lattice is skewed so each cell splits into six
+// tetrahedra, and each of the four corners of the one containing the point adds
+// max(0, r^2 - d^2)^4 * (g . d) with g one of Perlin's 12 gradients. Gustavson's
+// skew F3 = 1/3, unskew G3 = 1/6, corner ordering and gradient set; the hash is
+// our seeded LatticeHash (perm[...] % 12 picks the gradient).
+//
+// One deliberate change from Gustavson's code: the falloff radius is r^2 = 0.5, not
+// 0.6. A point can come as close as squared distance 0.5 (no closer; checked over 2M
+// random points) to a lattice vertex that is not a corner of its simplex, so with 0.6 a
+// vertex's kernel is still non-zero where the vertex stops contributing: the noise
+// jumps across simplex faces, by up to 32 * 0.1^4 = 0.0032. That would break
+// Lipschitz(), which octree classification relies on (DESIGN.md, Classify). With 0.5
+// every kernel and its gradient vanish on the faces. The output scale is re-derived for
+// 0.5 (see kScale in the .cpp).
+//
+// Bounds (derived in the .cpp, checked by tests/common/noise/simplex_noise_test.cpp):
+//   value:    |n| <= 0.99999 before the clamp to [-1, 1], which is only a safeguard;
+//   gradient: |grad n| <= kLipschitz = 7.0.
+//
+// Thread safety: immutable after construction; Sample() may be called from any number
+// of threads at once.
+#pragma once
+
+#include <cstdint>
+
+#include "common/noise/lattice_hash.h"
+
+namespace cave {
+
+class SimplexNoise {
+ public:
+  // Upper bound on |grad Sample| (per unit of the input coordinates), for all seeds.
+  static constexpr double kLipschitz = 7.0;
+
+  explicit SimplexNoise(uint64_t seed) : hash_(seed) {}
+
+  // Noise at (x, y, z), in [-1, 1]; 0 at every lattice vertex. Periodic with period 256
+  // along each axis. Precondition: coordinates finite and of magnitude < 2^60 (so the
+  // skewed cell indices and their sum fit in int64; the floor asserts part of it).
+  // No allocation; deterministic bit for bit.
+  double Sample(double x, double y, double z) const;
+
+ private:
+  LatticeHash hash_;
+};
+
+}  // namespace cave

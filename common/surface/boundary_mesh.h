@@ -1,0 +1,41 @@
+// The boundary surface as a triangle mesh (thesis 3.3, Table 3.5, Fig. 3.19), made
+// conforming by the crack patching of 4.2 and a closed, oriented 2-manifold by the
+// corner-fan rule of corner_fans.h.
+//
+// Each boundary face is a quad of its four corners, counter-clockwise seen from the air,
+// cut along its 0-2 diagonal. With `patch`, every point that lies on a face's edge and
+// is a vertex of the surface is found by the recursive midpoint search of Fig. 4.4 on
+// integer keys (node edges halve exactly, so no float comparison is involved; a vertex
+// can only sit at a dyadic point of an edge, and if any does, the midpoint is one), and
+// the face's triangles are split through them (crack_patch.h). The search also inserts
+// the per-air-side midpoints of alternating edges, which keeps such an edge's two pairs
+// of faces from sharing one edge.
+//
+// Without `patch` faces are two triangles each: smoothing then opens the cracks of
+// Fig. 4.1, which is what `cave-client model --no-patch` shows.
+//
+// Thread safety: pure; reads the occupancy only.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "common/surface/boundary_face.h"
+#include "common/surface/lattice_mesh.h"
+#include "common/surface/occupancy.h"
+
+namespace cave {
+
+struct BoundaryMeshStats {
+  uint64_t faces = 0;
+  uint64_t triangles_before_patch = 0;   // two per face
+  uint64_t tjunctions_split = 0;         // T-junction points inserted into face edges
+  uint64_t alternating_edge_splits = 0;  // per-air-side midpoints inserted
+};
+
+// Precondition (asserted): `faces` are the boundary of `occupancy`'s classification,
+// i.e. each separates a stone voxel from an air voxel across its whole area.
+LatticeMesh BuildBoundaryMesh(const std::vector<BoundaryFace>& faces, const Occupancy& occupancy,
+                              bool patch, BoundaryMeshStats* stats);
+
+}  // namespace cave

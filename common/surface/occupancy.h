@@ -1,0 +1,37 @@
+// Read access to a final voxel classification placed in the lattice: voxel (x, y, z)
+// of the lattice is voxel (x, y, z) - origin of the grid; everything outside the grid is
+// stone (the outside of a model counts as stone, thesis 3.3).
+//
+// Does not own the grid; the grid must outlive it. Thread-safe for concurrent reads.
+#pragma once
+
+#include <cstdint>
+
+#include <glm/vec3.hpp>
+
+#include "common/octree/voxel_grid.h"
+
+namespace cave {
+
+struct Occupancy {
+  const VoxelGrid* grid = nullptr;
+  glm::ivec3 origin{0};
+
+  bool Stone(const glm::ivec3& v) const {
+    const glm::ivec3 g = v - origin;
+    return grid->GetOrStone(g.x, g.y, g.z);
+  }
+
+  // The eight voxels around lattice point p as in corner_fans.h: bit
+  // ox | oy << 1 | oz << 2 is voxel p - 1 + o, set when stone.
+  uint8_t CornerConfig(const glm::ivec3& p) const {
+    uint8_t config = 0;
+    for (int o = 0; o < 8; ++o) {
+      const glm::ivec3 v = p - 1 + glm::ivec3(o & 1, (o >> 1) & 1, (o >> 2) & 1);
+      if (Stone(v)) config |= static_cast<uint8_t>(1u << o);
+    }
+    return config;
+  }
+};
+
+}  // namespace cave

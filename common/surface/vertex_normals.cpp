@@ -1,0 +1,27 @@
+#include "common/surface/vertex_normals.h"
+
+#include <glm/geometric.hpp>
+
+namespace cave {
+
+std::vector<glm::dvec3> ComputeVertexNormals(const Mesh& mesh, NormalWeighting weighting) {
+  std::vector<glm::dvec3> sum(mesh.positions.size(), glm::dvec3(0.0));
+  for (const Triangle& t : mesh.triangles) {
+    const glm::dvec3& a = mesh.positions[t[0]];
+    const glm::dvec3 cross = glm::cross(mesh.positions[t[1]] - a, mesh.positions[t[2]] - a);
+    const double twice_area = glm::length(cross);
+    if (!(twice_area > 0.0)) continue;
+    const glm::dvec3 unit = cross / twice_area;
+    // Inverse area: unit / area = 2 * unit / twice_area. Area: unit * area.
+    const glm::dvec3 w = weighting == NormalWeighting::kInverseArea ? unit * (2.0 / twice_area)
+                                                                    : unit * (0.5 * twice_area);
+    for (uint32_t v : t) sum[v] += w;
+  }
+  for (glm::dvec3& n : sum) {
+    const double len = glm::length(n);
+    n = len > 0.0 ? n / len : glm::dvec3(0.0);
+  }
+  return sum;
+}
+
+}  // namespace cave

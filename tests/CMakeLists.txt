@@ -1,0 +1,23 @@
+include(GoogleTest)
+
+# Unit tests of the generation core, mirroring common/.
+file(GLOB_RECURSE CAVE_COMMON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*_test.cpp)
+add_executable(cave_common_tests ${CAVE_COMMON_TESTS})
+target_link_libraries(cave_common_tests PRIVATE cave_common GTest::gtest GTest::gtest_main)
+target_compile_definitions(cave_common_tests PRIVATE
+  CAVE_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
+  CAVE_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
+gtest_discover_tests(cave_common_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+# Integration tests run the real programs (cave-client, cave-server) as processes.
+file(GLOB_RECURSE CAVE_CLIENT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/client/*_test.cpp)
+if(CAVE_CLIENT_TESTS)
+  add_executable(cave_client_tests ${CAVE_CLIENT_TESTS})
+  target_link_libraries(cave_client_tests PRIVATE cave_common GTest::gtest GTest::gtest_main)
+  target_compile_definitions(cave_client_tests PRIVATE
+    CAVE_CLIENT_BIN="$<TARGET_FILE:cave-client>"
+    CAVE_SERVER_BIN="$<TARGET_FILE:cave-server>"
+    CAVE_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+  add_dependencies(cave_client_tests cave-client cave-server)
+  gtest_discover_tests(cave_client_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration)
+endif()

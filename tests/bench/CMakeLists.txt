@@ -1,0 +1,7 @@
+# Google Benchmark programs; built into build/<preset>/bin (see README, Benchmarks).
+file(GLOB CAVE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+foreach(src ${CAVE_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE cave_common benchmark::benchmark benchmark::benchmark_main)
+endforeach()
