@@ -28,6 +28,8 @@ CliArgs ModelFlags() {
   args.AddValue("smooth-iterations", "Laplacian smoothing passes K, 0 = blocky (4)");
   args.AddValue("lambda", "share a vertex keeps per pass, 0..1 (0.5)");
   args.AddSwitch("no-patch", "smooth without patching T-junctions (shows the cracks)");
+  args.AddSwitch("stalactites",
+                 "add stalactites and stalagmites (chapter 5) with believable defaults");
   args.AddValue("normals", "inverse-area (thesis eq. 4.2) | area (inverse-area)");
   args.AddValue("out", "write the mesh: PLY (binary), or OBJ if FILE ends in .obj");
   args.AddValue("stats", "write statistics as JSON");
@@ -83,6 +85,7 @@ bool ParseParams(const CliArgs& args, ModelParams* p, std::string* error) {
     return false;
   }
   p->patch = !args.Has("no-patch");
+
   if (auto v = args.Value("view"); v && *v != "cutaway" && *v != "inside") {
     *error = "--view must be cutaway or inside, got '" + *v + "'";
     return false;
@@ -90,6 +93,11 @@ bool ParseParams(const CliArgs& args, ModelParams* p, std::string* error) {
   if (auto problem = CheckModelParams(*p)) {
     *error = *problem;
     return false;
+  }
+  // After the check, so that the depth is known to be sane.
+  if (args.Has("stalactites")) {
+    p->speleothems =
+        DefaultSpeleothemParams(static_cast<double>(1 << (p->depth - 1)), p->noise.seed);
   }
   return true;
 }
@@ -121,6 +129,7 @@ nlohmann::ordered_json StatsJson(const ModelParams& p, const ModelStats& s, cons
   j["triangles_before_patch"] = s.triangles_before_patch;
   j["tjunctions_split"] = s.tjunctions_split;
   j["alternating_edge_splits"] = s.alternating_edge_splits;
+  j["stalactites"] = s.stalactites;
   j["vertices"] = s.vertices;
   j["triangles"] = s.triangles;
   j["open_edges"] = r.open_edges;

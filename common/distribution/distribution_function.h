@@ -8,6 +8,9 @@
 // rule holds unchanged. Noise is sampled at P * noise_scale (the single model passes
 // 1/N so that the noise frequency counts periods across the model).
 //
+// With a speleothem field the function is the "new distribution function" of Fig. 5.4:
+// a point the original rule calls air is stone if a stalactite or stalagmite holds it.
+//
 // Thread safety: immutable after construction; IsStone() may be called concurrently
 // as long as each thread passes its own counters (or none).
 #pragma once
@@ -18,6 +21,7 @@
 
 #include "common/distribution/shape.h"
 #include "common/noise/fractal_noise.h"
+#include "common/speleothem/speleothem_field.h"
 
 namespace cave {
 
@@ -29,9 +33,10 @@ struct SampleCounters {
 
 class DistributionFunction {
  public:
-  // Preconditions (asserted): 0 < bias < 1, noise_scale > 0.
+  // Preconditions (asserted): 0 < bias < 1, noise_scale > 0. `speleothems` (may be
+  // null) is not owned and must outlive the function; it works in the same coordinates.
   DistributionFunction(Foundation foundation, const NoiseParams& noise, double bias,
-                       double noise_scale);
+                       double noise_scale, const SpeleothemField* speleothems = nullptr);
 
   bool IsStone(const glm::dvec3& p, SampleCounters* counters = nullptr) const;
 
@@ -44,6 +49,7 @@ class DistributionFunction {
   FractalNoise noise_;
   double bias_;
   double noise_scale_;
+  const SpeleothemField* speleothems_;
 };
 
 }  // namespace cave

@@ -56,8 +56,17 @@ CaveModel GenerateModel(const ModelParams& params) {
   st.voxels = static_cast<uint64_t>(n) * n * n;
 
   // 3.1 + 3.2: classify on demand while building the octree from the stone seed.
-  const DistributionFunction dist(MakeFoundation(params.foundation, n), params.noise, params.bias,
-                                  1.0 / n);
+  const Foundation foundation = MakeFoundation(params.foundation, n);
+  std::optional<SpeleothemField> speleothems;
+  if (params.speleothems) {
+    // One virtual height map over the model's footprint; the wall is searched over its
+    // whole height (5.1).
+    speleothems.emplace(*params.speleothems, foundation, WallLevel(params.bias), glm::ivec2(0),
+                        glm::ivec2(n), 0, n);
+    st.stalactites = speleothems->stalactites().size();
+  }
+  const DistributionFunction dist(foundation, params.noise, params.bias, 1.0 / n,
+                                  speleothems ? &*speleothems : nullptr);
   SampleCounters counters;
   const VoxelClassifier classify = [&](int x, int y, int z) {
     return dist.IsStone(glm::dvec3(x + 0.5, y + 0.5, z + 0.5), &counters);

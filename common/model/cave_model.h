@@ -19,6 +19,7 @@
 #include "common/mesh/mesh.h"
 #include "common/noise/fractal_noise.h"
 #include "common/octree/voxel_grid.h"
+#include "common/speleothem/speleothem_params.h"
 #include "common/surface/vertex_normals.h"
 
 namespace cave {
@@ -36,6 +37,10 @@ struct ModelParams {
   double lambda = 0.5;  // the thesis's "typically 0.5" (4.1)
   bool patch = true;
   NormalWeighting normals = NormalWeighting::kInverseArea;
+  // Stalactites and stalagmites (chapter 5) merged through the new distribution
+  // function (Fig. 5.4); std::nullopt for none. DefaultSpeleothemParams gives believable
+  // families for the model's size.
+  std::optional<SpeleothemParams> speleothems;
   // Also classify the voxels the fill never sampled, to report floating rock.
   bool count_floating_rock = true;
 };
@@ -60,6 +65,7 @@ struct ModelStats {
   uint64_t triangles_before_patch = 0;
   uint64_t tjunctions_split = 0;
   uint64_t alternating_edge_splits = 0;
+  uint64_t stalactites = 0;  // placed in the virtual height map
   uint64_t vertices = 0;
   uint64_t triangles = 0;
   bool has_cave = false;  // false if the air seed found no air (then the mesh is empty)

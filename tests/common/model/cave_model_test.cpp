@@ -1,5 +1,6 @@
 // The corpus of issue "Surface": seeds x sphere and box x depths 5-7 x lambda in
-// {0.25, 0.5, 1}: closed, oriented, conforming 2-manifolds whose normals face the air.
+// {0.25, 0.5, 1} x with and without stalactites: closed, oriented, conforming
+// 2-manifolds whose normals face the air.
 #include "common/model/cave_model.h"
 
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <glm/geometric.hpp>
 
 #include "common/mesh/mesh_validation.h"
+#include "common/speleothem/speleothem_params.h"
 #include "common/surface/laplacian_smoothing.h"
 
 namespace cave {
@@ -18,7 +20,7 @@ namespace {
 std::string Describe(const ModelParams& p) {
   return std::string(p.foundation == FoundationKind::kSphere ? "sphere" : "box") + " depth " +
          std::to_string(p.depth) + " seed " + std::to_string(p.noise.seed) + " lambda " +
-         std::to_string(p.lambda);
+         std::to_string(p.lambda) + (p.speleothems ? " stalactites" : "");
 }
 
 void ExpectClosedManifold(const Mesh& mesh, const std::string& what) {
@@ -54,48 +56,74 @@ TEST(CaveModelCorpus, EveryModelIsAClosedManifoldFacingTheAir) {
   for (uint64_t seed : {1u, 7u, 4242u}) {
     for (FoundationKind foundation : {FoundationKind::kSphere, FoundationKind::kBox}) {
       for (int depth : {5, 6, 7}) {
-        ModelParams p;
-        p.foundation = foundation;
-        p.depth = depth;
-        p.noise.seed = seed;
-        const CaveModel model = GenerateModel(p);
-        const std::string what = Describe(p);
-        ASSERT_TRUE(model.stats.has_cave) << what;
-        ExpectClosedManifold(model.blocky, what + " blocky");
-        EXPECT_EQ(CountTJunctions(model.blocky).value_or(1), 0u) << what;
-        EXPECT_EQ(CountMisorientedTriangles(model.blocky, model.classification), 0u) << what;
-        const double air =
-            static_cast<double>(model.classification.size() - model.classification.CountStone());
-        EXPECT_DOUBLE_EQ(-SignedVolume(model.blocky), air) << what;
+        for (bool stalactites : {false, true}) {
+          ModelParams p;
+          p.foundation = foundation;
+          p.depth = depth;
+          p.noise.seed = seed;
+          if (stalactites) p.speleothems = DefaultSpeleothemParams(1 << (depth - 1), seed);
+          const CaveModel model = GenerateModel(p);
+          const std::string what = Describe(p);
+          ASSERT_TRUE(model.stats.has_cave) << what;
+          ExpectClosedManifold(model.blocky, what + " blocky");
+          EXPECT_EQ(CountTJunctions(model.blocky).value_or(1), 0u) << what;
+          EXPECT_EQ(CountMisorientedTriangles(model.blocky, model.classification), 0u) << what;
+          const double air =
+              static_cast<double>(model.classification.size() - model.classification.CountStone());
+          EXPECT_DOUBLE_EQ(-SignedVolume(model.blocky), air) << what;
 
-        // Smooth the same surface with each lambda of the corpus.
-        const VertexAdjacency adj =
-            BuildAdjacency(model.blocky.triangles, model.blocky.positions.size());
-        for (double lambda : {0.25, 0.5, 1.0}) {
-          Mesh smooth = model.blocky;
-          LaplacianSmooth(adj, lambda, p.smooth_iterations, &smooth.positions);
-          p.lambda = lambda;
-          ExpectClosedManifold(smooth, Describe(p));
-          // Smoothing shrinks the cave a little but keeps it enclosed by fronts.
-          const double volume = -SignedVolume(smooth);
-          EXPECT_GT(volume, 0.8 * air) << Describe(p);
-          EXPECT_LE(volume, air * 1.0000001) << Describe(p);
+          // Smooth the same surface with each lambda of the corpus.
+          const VertexAdjacency adj =
+              BuildAdjacency(model.blocky.triangles, model.blocky.positions.size());
+          for (double lambda : {0.25, 0.5, 1.0}) {
+            Mesh smooth = model.blocky;
+            LaplacianSmooth(adj, lambda, p.smooth_iterations, &smooth.positions);
+            p.lambda = lambda;
+            ExpectClosedManifold(smooth, Describe(p));
+            // Smoothing shrinks the cave a little but keeps it enclosed by fronts.
+            const double volume = -SignedVolume(smooth);
+            EXPECT_GT(volume, 0.8 * air) << Describe(p);
+            EXPECT_LE(volume, air * 1.0000001) << Describe(p);
+          }
+          // The model's own normals agree with its triangles' fronts.
+          size_t agree = 0;
+          std::vector<glm::dvec3> face_sum(model.mesh.positions.size(), glm::dvec3(0.0));
+          for (const Triangle& t : model.mesh.triangles) {
+            const glm::dvec3 n =
+                glm::cross(model.mesh.positions[t[1]] - model.mesh.positions[t[0]],
+                           model.mesh.positions[t[2]] - model.mesh.positions[t[0]]);
+            for (uint32_t v : t) face_sum[v] += n;
+          }
+          for (size_t v = 0; v < face_sum.size(); ++v) {
+            agree += glm::dot(face_sum[v], model.mesh.normals[v]) > 0.0;
+          }
+          EXPECT_GT(agree, face_sum.size() * 99 / 100) << what;
         }
-        // The model's own normals agree with its triangles' fronts.
-        size_t agree = 0;
-        std::vector<glm::dvec3> face_sum(model.mesh.positions.size(), glm::dvec3(0.0));
-        for (const Triangle& t : model.mesh.triangles) {
-          const glm::dvec3 n = glm::cross(model.mesh.positions[t[1]] - model.mesh.positions[t[0]],
-                                          model.mesh.positions[t[2]] - model.mesh.positions[t[0]]);
-          for (uint32_t v : t) face_sum[v] += n;
-        }
-        for (size_t v = 0; v < face_sum.size(); ++v) {
-          agree += glm::dot(face_sum[v], model.mesh.normals[v]) > 0.0;
-        }
-        EXPECT_GT(agree, face_sum.size() * 99 / 100) << what;
       }
     }
   }
+}
+
+TEST(CaveModel, StalactitesMeetingStalagmitesBecomeClosedColumns) {
+  // Long formations (a large scale) reach their stalagmites: columns from floor to
+  // ceiling, and the surface around them stays a closed manifold.
+  ModelParams p;
+  p.depth = 6;
+  SpeleothemParams s;
+  s.families = {{12, 3.0, 5.0, 20.0}};
+  s.ratio = 1.5;
+  s.seed = 3;
+  p.speleothems = s;
+  const CaveModel with = GenerateModel(p);
+  p.speleothems.reset();
+  const CaveModel without = GenerateModel(p);
+  ExpectClosedManifold(with.blocky, "columns");
+  ExpectClosedManifold(with.mesh, "columns smoothed");
+  // Columns join floor and ceiling: the genus grows (each column is a handle of the air
+  // region's surface) and the cave loses volume.
+  const MeshReport r = ValidateMesh(with.mesh);
+  EXPECT_LT(r.euler_characteristic, ValidateMesh(without.mesh).euler_characteristic);
+  EXPECT_GT(with.classification.CountStone(), without.classification.CountStone());
 }
 
 TEST(CaveModelCorpus, UnpatchedSmoothingOpensCracks) {
