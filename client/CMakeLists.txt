@@ -1,5 +1,5 @@
 find_package(nlohmann_json CONFIG REQUIRED)
-add_library(cave_client_lib STATIC cli_args.cpp model_command.cpp)
-target_link_libraries(cave_client_lib PUBLIC cave_common spdlog::spdlog nlohmann_json::nlohmann_json)
+add_library(cave_client_lib STATIC cli_args.cpp generate_command.cpp info_command.cpp model_command.cpp)
+target_link_libraries(cave_client_lib PUBLIC cave_common cave_proto spdlog::spdlog nlohmann_json::nlohmann_json)
 add_executable(cave-client main.cpp)
 target_link_libraries(cave-client PRIVATE cave_client_lib)

@@ -1,8 +1,12 @@
 // cave-client: the reference client. Subcommands:
 //   model  generate one cave model offline (thesis chapters 3-5)
+//   info   summarise a world spec (built-in default or a file) as JSON
+//   generate  generate the chunks of the world meeting a box, weld and validate them
 #include <cstdio>
 #include <string_view>
 
+#include "client/generate_command.h"
+#include "client/info_command.h"
 #include "client/model_command.h"
 
 namespace {
@@ -13,6 +17,8 @@ void PrintUsage() {
       "\n"
       "commands:\n"
       "  model      generate one cave model offline and write mesh, stats and picture\n"
+      "  info       load a world spec (--world default|FILE) and print a JSON summary\n"
+      "  generate   generate every chunk meeting a box, weld, validate, write mesh/stats/png\n"
       "\n"
       "cave-client COMMAND --help shows a command's flags.");
 }
@@ -34,6 +40,8 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (command == "model") return cave::RunModelCommand(argc, argv, 2);
+  if (command == "info") return cave::RunInfoCommand(argc, argv, 2);
+  if (command == "generate") return cave::RunGenerateCommand(argc, argv, 2);
   std::fprintf(stderr, "cave-client: unknown command '%s' (see cave-client --help)\n", argv[1]);
   return 2;
 }

@@ -9,6 +9,15 @@ target_compile_definitions(cave_common_tests PRIVATE
   CAVE_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 gtest_discover_tests(cave_common_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
+# Unit tests of the protobuf layer (conversion and loading of world specs).
+file(GLOB_RECURSE CAVE_PROTO_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/proto/*_test.cpp)
+add_executable(cave_proto_tests ${CAVE_PROTO_TESTS})
+target_link_libraries(cave_proto_tests PRIVATE cave_proto GTest::gtest GTest::gtest_main)
+target_compile_definitions(cave_proto_tests PRIVATE
+  CAVE_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
+  CAVE_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
+gtest_discover_tests(cave_proto_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
 # Integration tests run the real programs (cave-client, cave-server) as processes.
 file(GLOB_RECURSE CAVE_CLIENT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/client/*_test.cpp)
 if(CAVE_CLIENT_TESTS)

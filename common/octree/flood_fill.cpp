@@ -1,6 +1,7 @@
 #include "common/octree/flood_fill.h"
 
 #include <bit>
+#include <cassert>
 #include <cstdint>
 #include <deque>
 #include <limits>
@@ -23,6 +24,14 @@ int64_t DistanceSquared2(const glm::ivec3& t, const OctreeNode& n, int s) {
   return d2;
 }
 
+bool OutsideIsStone(const Octree& tree, uint32_t id, Direction d,
+                    const OutsideClassifier& outside) {
+  if (!outside) return true;
+  const OctreeNode& n = tree.node(id);
+  assert(tree.NodeSize(n) == 1 && "air leaves on a chunk border must be unit voxels");
+  return outside(glm::ivec3(n.x, n.y, n.z) + DirectionStep(d));
+}
+
 }  // namespace
 
 uint32_t NearestAirLeaf(const Octree& tree, const glm::ivec3& target) {
@@ -40,15 +49,18 @@ uint32_t NearestAirLeaf(const Octree& tree, const glm::ivec3& target) {
   return best;
 }
 
-FloodFillStats FloodFillAir(Octree* tree, uint32_t seed) {
+FloodFillStats FloodFillAir(Octree* tree, const std::vector<uint32_t>& seeds,
+                            const OutsideClassifier& outside) {
   FloodFillStats stats;
-  if (seed == kNoNode || tree->node(seed).material != Material::kAir ||
-      tree->node(seed).children != kNoNode) {
-    return stats;
+  std::deque<uint32_t> queue;
+  for (uint32_t seed : seeds) {
+    if (seed == kNoNode) continue;
+    OctreeNode& n = tree->mutable_node(seed);
+    if (n.material != Material::kAir || n.children != kNoNode || n.reached) continue;
+    n.reached = true;
+    queue.push_back(seed);
   }
-  stats.seeded = true;
-  std::deque<uint32_t> queue = {seed};
-  tree->mutable_node(seed).reached = true;
+  stats.seeded = !queue.empty();
   std::vector<uint32_t> next;
   while (!queue.empty()) {
     const uint32_t id = queue.front();
@@ -57,7 +69,9 @@ FloodFillStats FloodFillAir(Octree* tree, uint32_t seed) {
     for (Direction d : kAllDirections) {
       next.clear();
       if (!tree->NeighbourLeaves(id, d, &next, &stats.octree_lookups)) {
-        tree->mutable_node(id).boundary_dir |= DirectionFlag(d);  // against the outside
+        if (OutsideIsStone(*tree, id, d, outside)) {
+          tree->mutable_node(id).boundary_dir |= DirectionFlag(d);  // against the outside
+        }
         continue;
       }
       for (uint32_t nid : next) {

@@ -17,6 +17,8 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <vector>
 
 #include <glm/vec3.hpp>
 
@@ -46,8 +48,20 @@ struct FloodFillStats {
 // no air. Precondition: the tree is trimmed.
 uint32_t NearestAirLeaf(const Octree& tree, const glm::ivec3& target);
 
-// Runs the fill from leaf `seed` (must be an air leaf; otherwise nothing happens and
-// seeded is false). Sets `reached` and `boundary_dir` on leaves; converts pockets.
-FloodFillStats FloodFillAir(Octree* tree, uint32_t seed);
+// Classification of a voxel outside the tree's root (tree-local voxel coordinates), for
+// trees that are one chunk of a larger world; true for stone.
+using OutsideClassifier = std::function<bool(const glm::ivec3& voxel)>;
+
+// Runs the fill from the air leaves `seeds` (non-air or non-leaf seeds are skipped;
+// seeded is false if none is usable). Sets `reached` and `boundary_dir` on leaves;
+// converts pockets. A face on the root's boundary is a boundary face of the air leaf
+// if the outside is stone there: always when `outside` is empty (a single model), else
+// as `outside` says for the voxel across, in which case air leaves touching the root's
+// boundary must be unit voxels (asserted; chunks keep their border finest).
+FloodFillStats FloodFillAir(Octree* tree, const std::vector<uint32_t>& seeds,
+                            const OutsideClassifier& outside = nullptr);
+inline FloodFillStats FloodFillAir(Octree* tree, uint32_t seed) {
+  return FloodFillAir(tree, std::vector<uint32_t>{seed});
+}
 
 }  // namespace cave

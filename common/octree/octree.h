@@ -101,6 +101,25 @@ class Octree {
   bool NeighbourLeaves(uint32_t node, Direction d, std::vector<uint32_t>* out,
                        uint64_t* lookups = nullptr) const;
 
+  // Splits every leaf for which `must_split` holds into eight children of its material,
+  // recursively, down to unit voxels (DESIGN.md: a chunk keeps the nodes within a band
+  // of its faces at the finest level). Precondition: trimmed, no flood fill yet.
+  template <typename Predicate>
+  void Refine(const Predicate& must_split) {
+    std::vector<uint32_t> stack = {root()};
+    while (!stack.empty()) {
+      const uint32_t id = stack.back();
+      stack.pop_back();
+      if (nodes_[id].children == kNoNode) {
+        if (NodeSize(nodes_[id]) == 1 || !must_split(nodes_[id], NodeSize(nodes_[id]))) continue;
+        const Material m = nodes_[id].material;
+        const uint32_t first = AllocateChildren(id);
+        for (int c = 0; c < 8; ++c) nodes_[first + c].material = m;
+      }
+      for (int c = 0; c < 8; ++c) stack.push_back(nodes_[id].children + c);
+    }
+  }
+
   const OctreeNode& node(uint32_t id) const { return nodes_[id]; }
   OctreeNode& mutable_node(uint32_t id) { return nodes_[id]; }
   static constexpr uint32_t root() { return 0; }

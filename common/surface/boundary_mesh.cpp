@@ -140,7 +140,8 @@ class FaceMesher {
 }  // namespace
 
 LatticeMesh BuildBoundaryMesh(const std::vector<BoundaryFace>& faces, const Occupancy& occupancy,
-                              bool patch, BoundaryMeshStats* stats) {
+                              bool patch, BoundaryMeshStats* stats,
+                              std::vector<uint32_t>* triangle_face) {
   BoundaryMeshStats local_stats;
   local_stats.faces = faces.size();
   local_stats.triangles_before_patch = 2 * faces.size();
@@ -156,7 +157,11 @@ LatticeMesh BuildBoundaryMesh(const std::vector<BoundaryFace>& faces, const Occu
 
   std::vector<TriangleKeys> keyed;
   keyed.reserve(2 * faces.size());
-  for (const BoundaryFace& f : faces) mesher.Mesh(f, patch, &keyed);
+  if (triangle_face != nullptr) triangle_face->clear();
+  for (size_t i = 0; i < faces.size(); ++i) {
+    mesher.Mesh(faces[i], patch, &keyed);
+    if (triangle_face != nullptr) triangle_face->resize(keyed.size(), static_cast<uint32_t>(i));
+  }
 
   // Canonical numbering: vertices sorted by (key, copy).
   LatticeMesh mesh;

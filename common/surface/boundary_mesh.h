@@ -35,7 +35,10 @@ struct BoundaryMeshStats {
 
 // Precondition (asserted): `faces` are the boundary of `occupancy`'s classification,
 // i.e. each separates a stone voxel from an air voxel across its whole area.
+// If `triangle_face` is given it receives, for every output triangle, the index of the
+// face it came from (triangles come in face order).
 LatticeMesh BuildBoundaryMesh(const std::vector<BoundaryFace>& faces, const Occupancy& occupancy,
-                              bool patch, BoundaryMeshStats* stats);
+                              bool patch, BoundaryMeshStats* stats,
+                              std::vector<uint32_t>* triangle_face = nullptr);
 
 }  // namespace cave

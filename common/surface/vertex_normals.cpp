@@ -1,12 +1,21 @@
 #include "common/surface/vertex_normals.h"
 
+#include <algorithm>
+
 #include <glm/geometric.hpp>
 
 namespace cave {
 
 std::vector<glm::dvec3> ComputeVertexNormals(const Mesh& mesh, NormalWeighting weighting) {
+  // Sum in a canonical triangle order (each triangle rotated to start at its smallest
+  // index, then sorted), so that a vertex's normal does not depend on the order the
+  // triangles were produced in: two chunks holding the same neighbourhood in different
+  // orders get the same bits.
+  std::vector<Triangle> order = mesh.triangles;
+  for (Triangle& t : order) std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+  std::sort(order.begin(), order.end());
   std::vector<glm::dvec3> sum(mesh.positions.size(), glm::dvec3(0.0));
-  for (const Triangle& t : mesh.triangles) {
+  for (const Triangle& t : order) {
     const glm::dvec3& a = mesh.positions[t[0]];
     const glm::dvec3 cross = glm::cross(mesh.positions[t[1]] - a, mesh.positions[t[2]] - a);
     const double twice_area = glm::length(cross);

@@ -4,7 +4,8 @@
 // The thesis weights by inverse area so that a vertex's normal does not lean toward the
 // side with more (smaller) triangles; kArea (the plain cross-product sum) is offered as
 // the usual alternative. Triangles of zero area contribute nothing; a vertex with no
-// usable triangle gets (0, 0, 0).
+// usable triangle gets (0, 0, 0). Contributions are summed in a canonical triangle
+// order, so the result does not depend on the order of mesh.triangles.
 //
 // Thread safety: pure.
 #pragma once

@@ -1,0 +1,233 @@
+#include "client/generate_command.h"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "client/cli_args.h"
+#include "common/chunk/chunk_generator.h"
+#include "common/chunk/chunk_weld.h"
+#include "common/mesh/mesh_writer.h"
+#include "common/render/mesh_renderer.h"
+#include "common/render/png_writer.h"
+#include "proto/world_spec_convert.h"
+
+namespace cave {
+namespace {
+
+// Far more than any region a person would generate offline at once, far less than
+// what would exhaust memory (a chunk mesh is tens of kilobytes).
+constexpr size_t kMaxChunks = 50000;
+
+int Fail(const std::string& message) {
+  std::fprintf(stderr, "cave-client generate: %s\n", message.c_str());
+  return 2;
+}
+
+}  // namespace
+
+int RunGenerateCommand(int argc, char** argv, int first) {
+  // --box takes six numbers: collect them before the flag parser sees the rest.
+  std::vector<char*> rest;
+  double box[6] = {0, 0, 0, 0, 0, 0};
+  bool have_box = false;
+  for (int i = first; i < argc; ++i) {
+    if (std::string(argv[i]) == "--box") {
+      if (i + 6 >= argc) return Fail("--box needs six numbers: X0 Y0 Z0 X1 Y1 Z1");
+      for (int k = 0; k < 6; ++k) {
+        char* end = nullptr;
+        box[k] = std::strtod(argv[i + 1 + k], &end);
+        if (end == argv[i + 1 + k] || *end != '\0' || !std::isfinite(box[k])) {
+          return Fail(std::string("--box expects finite numbers, got '") + argv[i + 1 + k] + "'");
+        }
+      }
+      have_box = true;
+      i += 6;
+      continue;
+    }
+    rest.push_back(argv[i]);
+  }
+  CliArgs args;
+  args.AddValue("world", "default | FILE (a WorldSpec in protobuf text format) (default)");
+  args.AddValue("threads", "worker threads, 1..256 (hardware concurrency)");
+  args.AddValue("out", "write the welded mesh: PLY, or OBJ if FILE ends in .obj");
+  args.AddValue("stats", "write statistics as JSON");
+  args.AddValue("png", "render the welded region to a PNG file");
+  args.AddSwitch("quiet", "print nothing but errors");
+  args.AddSwitch("help", "show this help");
+  std::string error;
+  rest.insert(rest.begin(), argv[0]);
+  if (!args.Parse(static_cast<int>(rest.size()), rest.data(), 1, &error)) {
+    return Fail(error + " (see --help)");
+  }
+  if (args.Has("help")) {
+    std::printf(
+        "usage: cave-client generate --box X0 Y0 Z0 X1 Y1 Z1 [FLAGS]\n"
+        "  --box X0 Y0 Z0 X1 Y1 Z1   world box in metres; every chunk meeting it is generated\n%s",
+        args.Help().c_str());
+    return 0;
+  }
+  if (!have_box) return Fail("--box X0 Y0 Z0 X1 Y1 Z1 is required");
+  const auto spec = LoadWorldSpec(args.Value("world").value_or("default"), &error);
+  if (!spec) return Fail(error);
+  auto world = World::Build(*spec, &error);
+  if (!world) return Fail(error);
+  int threads = 0;
+  const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (!args.GetInt("threads", hw, &threads, &error)) return Fail(error);
+  if (threads < 1 || threads > 256) return Fail("--threads must be between 1 and 256");
+  const bool quiet = args.Has("quiet");
+
+  // The chunks meeting the box.
+  const double vs = world->spec().voxel_size;
+  const int s = world->spec().chunk_size;
+  glm::ivec3 lo_chunk, hi_chunk;
+  for (int a = 0; a < 3; ++a) {
+    const double lo = std::min(box[a], box[a + 3]), hi = std::max(box[a], box[a + 3]);
+    if (std::abs(lo) > 1e7 || std::abs(hi) > 1e7) return Fail("--box coordinates beyond 10^7 m");
+    lo_chunk[a] = static_cast<int>(std::floor(lo / vs / s));
+    hi_chunk[a] = static_cast<int>(std::floor(hi / vs / s));
+  }
+  const glm::i64vec3 count = glm::i64vec3(hi_chunk - lo_chunk) + int64_t{1};
+  if (count.x * count.y * count.z > static_cast<int64_t>(kMaxChunks)) {
+    return Fail("the box meets " + std::to_string(count.x * count.y * count.z) +
+                " chunks; the limit is " + std::to_string(kMaxChunks));
+  }
+  std::vector<ChunkKey> keys;
+  for (int z = lo_chunk.z; z <= hi_chunk.z; ++z)
+    for (int y = lo_chunk.y; y <= hi_chunk.y; ++y)
+      for (int x = lo_chunk.x; x <= hi_chunk.x; ++x) keys.push_back({x, y, z});
+
+  // Generate on a pool of workers, with progress.
+  const auto start = std::chrono::steady_clock::now();
+  const WorldField field(*world);
+  std::vector<GeneratedChunk> chunks(keys.size());
+  std::atomic<size_t> next{0}, done{0};
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) {
+    pool.emplace_back([&] {
+      for (size_t i = next++; i < keys.size(); i = next++) {
+        chunks[i] = GenerateChunk(field, keys[i]);
+        ++done;
+      }
+    });
+  }
+  while (!quiet && done.load() < keys.size()) {
+    std::fprintf(stderr, "\rgenerating: %zu / %zu chunks", done.load(), keys.size());
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  for (auto& th : pool) th.join();
+  const double gen_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!quiet) std::fprintf(stderr, "\rgenerating: %zu / %zu chunks\n", keys.size(), keys.size());
+
+  std::vector<const ChunkMesh*> meshes;
+  for (const GeneratedChunk& c : chunks) meshes.push_back(&c.mesh);
+  const RegionReport report = ValidateRegion(meshes, vs);
+  const WeldedRegion welded = WeldChunks(meshes, vs);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  ChunkStats total;
+  uint64_t non_empty = 0;
+  nlohmann::ordered_json hashes = nlohmann::ordered_json::object();
+  for (const GeneratedChunk& c : chunks) {
+    const ChunkStats& st = c.stats;
+    total.classify.voxels += st.classify.voxels;
+    total.classify.voxel_samples += st.classify.voxel_samples;
+    total.classify.noise_samples += st.classify.noise_samples;
+    total.stone_pass.components_counted += st.stone_pass.components_counted;
+    total.air_pass.components_counted += st.air_pass.components_counted;
+    total.seconds_classify += st.seconds_classify;
+    total.seconds_cleanup += st.seconds_cleanup;
+    total.seconds_octree += st.seconds_octree;
+    total.seconds_mesh += st.seconds_mesh;
+    total.seconds_smooth += st.seconds_smooth;
+    non_empty += !c.mesh.empty();
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(c.hash));
+    hashes[std::to_string(c.mesh.key.x) + "," + std::to_string(c.mesh.key.y) + "," +
+           std::to_string(c.mesh.key.z)] = hex;
+  }
+  // Chunk voxels only: the halo is shared work and would double count.
+  const double chunk_voxels = static_cast<double>(keys.size()) * s * s * s;
+  const double samples_per_voxel = static_cast<double>(total.classify.voxel_samples) / chunk_voxels;
+  if (!quiet) {
+    std::printf(
+        "generate: %zu chunks (%llu with surface), %zu triangles, %.2f s (%d threads)\n"
+        "  samples per chunk voxel: %.3f (noise %.3f)\n"
+        "  cleanup (H = %d): %llu stone components and %llu air components flipped\n"
+        "  validation: %s (interior open edges %zu, outer open edges %zu, non-manifold edges "
+        "%zu)\n",
+        keys.size(), static_cast<unsigned long long>(non_empty), welded.mesh.triangles.size(),
+        gen_seconds, threads, samples_per_voxel,
+        static_cast<double>(total.classify.noise_samples) / chunk_voxels,
+        world->spec().cleanup_extent,
+        static_cast<unsigned long long>(total.stone_pass.components_counted),
+        static_cast<unsigned long long>(total.air_pass.components_counted),
+        report.seamless() ? "seamless" : "BROKEN SEAMS", report.interior_open_edges,
+        report.outer_open_edges, report.mesh.nonmanifold_edges);
+  }
+  int status = report.seamless() ? 0 : 1;
+  if (auto out = args.Value("out")) {
+    if (!WriteMesh(welded.mesh, *out, &error)) {
+      std::fprintf(stderr, "cave-client generate: %s\n", error.c_str());
+      status = 1;
+    }
+  }
+  if (auto png = args.Value("png")) {
+    RenderOptions options;
+    options.camera = CutawayCamera(welded.mesh);
+    if (!WritePng(RenderMesh(welded.mesh, options), *png, &error)) {
+      std::fprintf(stderr, "cave-client generate: %s\n", error.c_str());
+      status = 1;
+    }
+  }
+  if (auto path = args.Value("stats")) {
+    nlohmann::ordered_json j;
+    j["world"] = world->spec().name;
+    j["seed"] = world->spec().seed;
+    j["generator_version"] = kGeneratorVersion;
+    j["chunks"] = keys.size();
+    j["chunks_with_surface"] = non_empty;
+    j["triangles"] = welded.mesh.triangles.size();
+    j["vertices"] = welded.mesh.positions.size();
+    j["samples_per_voxel"] = samples_per_voxel;
+    j["noise_samples_per_voxel"] = static_cast<double>(total.classify.noise_samples) / chunk_voxels;
+    j["cleanup_extent"] = world->spec().cleanup_extent;
+    j["stone_components_flipped"] = total.stone_pass.components_counted;
+    j["air_components_flipped"] = total.air_pass.components_counted;
+    j["interior_open_edges"] = report.interior_open_edges;
+    j["outer_open_edges"] = report.outer_open_edges;
+    j["nonmanifold_edges"] = report.mesh.nonmanifold_edges;
+    j["interior_nonmanifold_vertices"] = report.interior_nonmanifold_vertices;
+    j["degenerate_triangles"] = report.mesh.degenerate_triangles;
+    j["duplicate_triangles"] = report.mesh.duplicate_triangles;
+    j["seamless"] = report.seamless();
+    j["threads"] = threads;
+    j["seconds"] = seconds;
+    j["seconds_by_phase"] = {{"classify", total.seconds_classify},
+                             {"cleanup", total.seconds_cleanup},
+                             {"octree", total.seconds_octree},
+                             {"mesh", total.seconds_mesh},
+                             {"smooth_and_normals", total.seconds_smooth}};
+    j["chunk_hashes"] = hashes;
+    std::ofstream f(*path);
+    f << j.dump(2) << "\n";
+    if (!f) {
+      std::fprintf(stderr, "cave-client generate: cannot write %s\n", path->c_str());
+      status = 1;
+    }
+  }
+  return status;
+}
+
+}  // namespace cave

@@ -1,0 +1,125 @@
+#include "common/world/world.h"
+
+#include <cassert>
+#include <cmath>
+#include <utility>
+
+#include <glm/common.hpp>
+
+#include "common/speleothem/speleothem_field.h"
+#include "common/world/cave_layout.h"
+#include "common/world/primitive_index.h"
+
+namespace cave {
+namespace {
+
+// `shape` with every length multiplied by s (s > 0). The normalised distance of every
+// shape is homogeneous of degree 0 (a norm of an affine map over a length), so
+// t_scaled(s * p) == t(p) up to rounding.
+Shape ScaledShape(const Shape& shape, double s) {
+  struct Visitor {
+    double s;
+    Shape operator()(const Sphere& v) const { return Sphere{v.center * s, v.radius * s}; }
+    Shape operator()(const Ellipsoid& v) const { return Ellipsoid{v.center * s, v.radii * s}; }
+    Shape operator()(const Box& v) const { return Box{v.center * s, v.half_extents * s}; }
+    Shape operator()(const Cylinder& v) const {
+      return Cylinder{v.center * s, v.axis, v.half_length * s, v.radius * s};
+    }
+    Shape operator()(const Capsule& v) const { return Capsule{v.a * s, v.b * s, v.radius * s}; }
+  };
+  return std::visit(Visitor{s}, shape);
+}
+
+// Where a primitive with `core` has its average wall, in its raw normalised distance:
+// the distribution function sees t' = (t - core) / (1 - core) (world_spec.h), whose wall
+// is t' = WallLevel(bias) (speleothem_field.h), i.e. t = core + (1 - core) * WallLevel.
+double CoreWallLevel(double bias, double core) {
+  return core + (1.0 - core) * WallLevel(bias);
+}
+
+Aabb BoundsOf(const Shape& shape) {
+  Aabb b;
+  ShapeBounds(shape, &b.lo, &b.hi);
+  return b;
+}
+
+// The speleothem field of one chamber, in voxel-lattice units (world position /
+// voxel_size): footprint and vertical range are the chamber's bounds rounded out to the
+// lattice.
+std::unique_ptr<SpeleothemField> ChamberField(const WorldSpec& spec, const WorldPrimitive& p) {
+  Foundation foundation;
+  foundation.shapes.push_back(ScaledShape(p.shape, 1.0 / spec.voxel_size));
+  const Aabb b = BoundsOf(foundation.shapes.front());
+  const glm::ivec3 lo(glm::floor(b.lo)), hi(glm::ceil(b.hi));
+  SpeleothemParams params = *spec.speleothems;
+  params.seed = p.seed;
+  return std::make_unique<SpeleothemField>(params, foundation, CoreWallLevel(spec.bias, p.core),
+                                           glm::ivec2(lo.x, lo.z), glm::ivec2(hi.x, hi.z), lo.y,
+                                           hi.y);
+}
+
+}  // namespace
+
+World::World(World&&) noexcept = default;
+World& World::operator=(World&&) noexcept = default;
+World::~World() = default;
+
+std::optional<World> World::Build(const WorldSpec& spec, std::string* error) {
+  if (auto problem = CheckWorldSpec(spec)) {
+    if (error) *error = *problem;
+    return std::nullopt;
+  }
+  World w;
+  w.spec_ = spec;
+  w.primitives_ = spec.primitives;
+  if (spec.layout.enabled) {
+    std::vector<WorldPrimitive> generated = GenerateLayout(spec.layout, spec.seed);
+    w.primitives_.insert(w.primitives_.end(), generated.begin(), generated.end());
+  }
+  assert(!w.primitives_.empty() && w.primitives_.size() <= kMaxWorldPrimitives);
+
+  std::vector<Aabb> boxes;
+  boxes.reserve(w.primitives_.size());
+  for (const WorldPrimitive& p : w.primitives_) boxes.push_back(BoundsOf(p.shape));
+  w.bounds_ = boxes.front();
+  for (const Aabb& b : boxes) {
+    w.bounds_.lo = glm::min(w.bounds_.lo, b.lo);
+    w.bounds_.hi = glm::max(w.bounds_.hi, b.hi);
+  }
+  // Two voxels of margin: the voxels just outside the outermost primitive are stone, and
+  // a chunk covering them still finds its primitives.
+  w.bounds_.lo -= glm::dvec3(2.0 * spec.voxel_size);
+  w.bounds_.hi += glm::dvec3(2.0 * spec.voxel_size);
+  w.index_ = std::make_unique<PrimitiveIndex>(std::move(boxes), w.bounds_);
+
+  if (spec.spawn) {
+    w.spawn_ = *spec.spawn;
+  } else {
+    w.spawn_ = CorePoint(w.primitives_.front().shape);
+    for (const WorldPrimitive& p : w.primitives_) {
+      if (p.chamber) {
+        w.spawn_ = CorePoint(p.shape);
+        break;
+      }
+    }
+  }
+
+  w.speleothems_.resize(w.primitives_.size());
+  if (spec.speleothems) {
+    for (size_t i = 0; i < w.primitives_.size(); ++i) {
+      if (w.primitives_[i].chamber) w.speleothems_[i] = ChamberField(spec, w.primitives_[i]);
+    }
+  }
+  return w;
+}
+
+void World::PrimitivesNear(const Aabb& box, std::vector<uint32_t>* out) const {
+  index_->Query(box, out);
+}
+
+const SpeleothemField* World::Speleothems(uint32_t i) const {
+  assert(i < speleothems_.size());
+  return speleothems_[i].get();
+}
+
+}  // namespace cave

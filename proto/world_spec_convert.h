@@ -1,0 +1,52 @@
+// The one place that knows both the protobuf world spec (proto/cave/world.proto) and the
+// domain one (common/world/world_spec.h), plus loading specs from text.
+//
+// Everything read is untrusted: every spec returned has passed CheckWorldSpec, so
+// NaN, infinities, out-of-range numbers and unknown enum values are rejected with a
+// message saying which field is wrong.
+//
+// All functions are pure apart from LoadWorldSpec's file read; call them from any thread.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "cave/world.pb.h"
+#include "common/world/world_spec.h"
+
+namespace cave {
+
+// World files larger than this are rejected unread (a spec is a few kB; the cap bounds
+// memory and parse time for hostile input).
+inline constexpr size_t kMaxWorldFileBytes = size_t{4} << 20;
+
+// The domain spec of `proto`, with defaults for absent optional fields (world.proto):
+// the noise seed defaults to the world seed, a primitive's seed to HashCombine(world
+// seed, its index), a cylinder's axis to (0, 1, 0) and is normalised (unless already of
+// unit length to 1e-12, so that specs round-trip bit for bit); speleothems.seed is set
+// to the world seed (World gives each chamber its own). std::nullopt with *error (if
+// non-null) for a primitive without a shape, an unknown noise kind, a zero or
+// non-finite cylinder axis, or a spec that fails CheckWorldSpec.
+std::optional<WorldSpec> WorldSpecFromProto(const pb::WorldSpec& proto, std::string* error);
+
+// The protobuf form of `spec`, every field written explicitly (the noise seed only if it
+// differs from the world seed), so that WorldSpecFromProto(WorldSpecToProto(s)) == s for
+// any s that passes CheckWorldSpec and whose speleothems.seed is its seed.
+pb::WorldSpec WorldSpecToProto(const WorldSpec& spec);
+
+// Parses the text format of pb::WorldSpec (google::protobuf::TextFormat) and converts it.
+// Errors name the line and column (1-based), e.g. "line 3, column 7: Expected ...";
+// unknown fields are errors.
+std::optional<WorldSpec> ParseWorldSpecText(const std::string& text, std::string* error);
+
+// "default": the built-in world (proto/default_world.textproto, compiled in); anything
+// else: the path of a text-format spec file of at most kMaxWorldFileBytes. Errors start
+// with the path ("FILE: cannot open: No such file or directory", "FILE: line 2, ...").
+std::optional<WorldSpec> LoadWorldSpec(const std::string& name_or_path, std::string* error);
+
+// The text of the built-in default world.
+std::string_view DefaultWorldText();
+
+}  // namespace cave

@@ -1,0 +1,154 @@
+#include "common/world/world.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "common/speleothem/speleothem_field.h"
+#include "common/world/cave_layout.h"
+#include "tests/common/world/world_test_util.h"
+
+namespace cave {
+namespace {
+
+// The default world, built once for the tests that only read it.
+const World& DefaultWorld() {
+  static const World world = [] {
+    std::string error;
+    std::optional<World> w = World::Build(testing::DefaultLayoutWorld(), &error);
+    EXPECT_TRUE(w) << error;
+    return std::move(*w);
+  }();
+  return world;
+}
+
+Aabb BoundsOf(const Shape& shape) {
+  Aabb b;
+  ShapeBounds(shape, &b.lo, &b.hi);
+  return b;
+}
+
+TEST(WorldTest, BuildRejectsABadSpec) {
+  WorldSpec spec = testing::DefaultLayoutWorld();
+  spec.voxel_size = -1.0;
+  std::string error;
+  EXPECT_FALSE(World::Build(spec, &error));
+  EXPECT_NE(error.find("voxel_size"), std::string::npos);
+}
+
+TEST(WorldTest, DefaultWorldHoldsExplicitThenGeneratedPrimitives) {
+  WorldSpec spec = testing::DefaultLayoutWorld();
+  spec.speleothems.reset();
+  spec.primitives.push_back({Box{glm::dvec3(0.0, 200.0, 0.0), glm::dvec3(5.0)}, 0.0, false, 9});
+  std::string error;
+  const std::optional<World> world = World::Build(spec, &error);
+  ASSERT_TRUE(world) << error;
+  const std::vector<WorldPrimitive> generated = GenerateLayout(spec.layout, spec.seed);
+  ASSERT_EQ(world->primitives().size(), 1 + generated.size());
+  EXPECT_EQ(testing::PrimitiveBits(world->primitives()[0]),
+            testing::PrimitiveBits(spec.primitives[0]));
+  for (size_t i = 0; i < generated.size(); ++i) {
+    ASSERT_EQ(testing::PrimitiveBits(world->primitives()[i + 1]),
+              testing::PrimitiveBits(generated[i]));
+  }
+  // The first chamber is the first generated primitive (the box is no chamber).
+  EXPECT_EQ(world->spawn(), CorePoint(generated[0].shape));
+  for (uint32_t i = 0; i < world->primitives().size(); ++i)
+    EXPECT_EQ(world->Speleothems(i), nullptr);
+}
+
+TEST(WorldTest, SpawnIsInAChamberCore) {
+  const World& world = DefaultWorld();
+  const glm::dvec3 spawn = world.spawn();
+  const bool in_core = std::any_of(
+      world.primitives().begin(), world.primitives().end(), [&](const WorldPrimitive& p) {
+        return p.chamber && NormalisedDistance(p.shape, spawn) < p.core;
+      });
+  EXPECT_TRUE(in_core);
+}
+
+TEST(WorldTest, BoundsHoldEveryPrimitiveAndSpanAKilometre) {
+  const World& world = DefaultWorld();
+  const Aabb& b = world.bounds();
+  for (const WorldPrimitive& p : world.primitives()) {
+    const Aabb pb = BoundsOf(p.shape);
+    for (int i = 0; i < 3; ++i) {
+      // Two voxels of margin.
+      EXPECT_LE(b.lo[i], pb.lo[i] - 2.0 * world.spec().voxel_size);
+      EXPECT_GE(b.hi[i], pb.hi[i] + 2.0 * world.spec().voxel_size);
+    }
+  }
+  EXPECT_GE(b.hi.x - b.lo.x, 1000.0);
+  EXPECT_GE(b.hi.z - b.lo.z, 1000.0);
+}
+
+TEST(WorldTest, PrimitivesNearEqualsBruteForce) {
+  const World& world = DefaultWorld();
+  std::vector<uint32_t> got;
+  for (int i = -10; i <= 10; ++i) {
+    // Chunk-sized boxes (16 m) along a diagonal through the world.
+    const glm::dvec3 lo(i * 57.0, i * 11.0 - 8.0, -i * 43.0);
+    const Aabb box{lo, lo + 16.0};
+    world.PrimitivesNear(box, &got);
+    std::vector<uint32_t> want;
+    for (uint32_t k = 0; k < world.primitives().size(); ++k) {
+      if (BoundsOf(world.primitives()[k].shape).Intersects(box)) want.push_back(k);
+    }
+    EXPECT_EQ(got, want) << i;
+  }
+}
+
+TEST(WorldTest, EveryChamberHasSpeleothemsWithItsOwnSeed) {
+  const World& world = DefaultWorld();
+  size_t fields = 0;
+  const SpeleothemField* previous = nullptr;
+  for (uint32_t i = 0; i < world.primitives().size(); ++i) {
+    const SpeleothemField* field = world.Speleothems(i);
+    EXPECT_EQ(field != nullptr, world.primitives()[i].chamber) << i;
+    if (!field) continue;
+    ++fields;
+    EXPECT_EQ(field->stalactites().size(), 39u);
+    if (previous) {  // chambers differ in place and seed, so do their stalactites
+      EXPECT_NE(field->stalactites()[0].radius, previous->stalactites()[0].radius);
+    }
+    previous = field;
+  }
+  EXPECT_GE(fields, 300u);
+}
+
+TEST(WorldTest, SpeleothemWallFollowsTheChamberCore) {
+  // A sphere of radius 10 m with core 0.5, at 0.5 m voxels: radius 20 voxels. The
+  // distribution function's wall t' = WallLevel(bias) lies at raw t = 0.5 + 0.5 *
+  // WallLevel(bias); the field's ceiling over column (x, z) must sit there.
+  WorldSpec spec;
+  spec.voxel_size = 0.5;
+  spec.bias = 0.3;
+  spec.primitives.push_back({Sphere{glm::dvec3(1.0, 2.0, 3.0), 10.0}, 0.5, true, 77});
+  SpeleothemParams params;
+  params.families = {{400, 1.5, 3.0, 1.0}};
+  spec.speleothems = params;
+  std::string error;
+  const std::optional<World> world = World::Build(spec, &error);
+  ASSERT_TRUE(world) << error;
+  const SpeleothemField* field = world->Speleothems(0);
+  ASSERT_NE(field, nullptr);
+  const double t = 0.5 + 0.5 * WallLevel(0.3);
+  const glm::dvec3 c(2.0, 4.0, 6.0);  // the centre in voxels
+  int checked = 0;
+  for (int z = -8; z < 8; ++z) {
+    for (int x = -8; x < 8; ++x) {
+      const double ceiling = field->Ceiling(x + 2, z + 6);
+      if (std::isnan(ceiling)) continue;
+      const double dx = x + 2 + 0.5 - c.x, dz = z + 6 + 0.5 - c.z;
+      EXPECT_NEAR(ceiling, c.y + std::sqrt(t * t * 400.0 - dx * dx - dz * dz), 1e-6);
+      EXPECT_NEAR(field->Floor(x + 2, z + 6), c.y - std::sqrt(t * t * 400.0 - dx * dx - dz * dz),
+                  1e-6);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 50);
+}
+
+}  // namespace
+}  // namespace cave

@@ -1,0 +1,70 @@
+// Golden hashes of fixed chunks of the embedded default world (issue "The chunked
+// world", must prove). A change in any chunk's bytes must be deliberate: bump
+// kGeneratorVersion (common/world/world_spec.h) and regenerate, as tests/golden/README.md
+// says.
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "common/chunk/chunk_generator.h"
+#include "proto/world_spec_convert.h"
+
+namespace cave {
+namespace {
+
+const char* GoldenPath() {
+  return CAVE_GOLDEN_DIR "/default_world_chunks.txt";
+}
+
+// The 3 x 2 x 3 chunks around the one holding the spawn point: the spawn chamber, its
+// walls, and chunk corners where eight chunks meet.
+std::vector<ChunkKey> GoldenKeys(const World& world) {
+  const int s = world.spec().chunk_size;
+  const glm::dvec3 spawn_voxel = world.spawn() / world.spec().voxel_size;
+  const ChunkKey c = ChunkOfVoxel(glm::ivec3(glm::floor(spawn_voxel)), s);
+  std::vector<ChunkKey> keys;
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 0; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) keys.push_back({c.x + dx, c.y + dy, c.z + dz});
+  return keys;
+}
+
+TEST(DefaultWorldGolden, ChunkHashesMatchTheGoldenFile) {
+  std::string error;
+  const auto spec = LoadWorldSpec("default", &error);
+  ASSERT_TRUE(spec) << error;
+  const auto world = World::Build(*spec, &error);
+  ASSERT_TRUE(world) << error;
+  const WorldField field(*world);
+  std::ostringstream actual;
+  actual << "# generator_version " << kGeneratorVersion << "\n";
+  size_t with_surface = 0;
+  for (const ChunkKey& k : GoldenKeys(*world)) {
+    const GeneratedChunk c = GenerateChunk(field, k);
+    with_surface += !c.mesh.empty();
+    char line[96];
+    std::snprintf(line, sizeof line, "%d %d %d %016llx %zu\n", k.x, k.y, k.z,
+                  static_cast<unsigned long long>(c.hash), c.mesh.triangles.size());
+    actual << line;
+  }
+  EXPECT_GE(with_surface, 6u) << "the golden chunks should hold cave surface";
+  if (std::getenv("CAVE_UPDATE_GOLDEN") != nullptr) {
+    std::ofstream(GoldenPath()) << actual.str();
+    GTEST_SKIP() << "wrote " << GoldenPath();
+  }
+  std::ifstream in(GoldenPath());
+  ASSERT_TRUE(in) << "missing " << GoldenPath() << "; see tests/golden/README.md";
+  std::stringstream expected;
+  expected << in.rdbuf();
+  EXPECT_EQ(actual.str(), expected.str())
+      << "chunk bytes changed: if deliberate, bump kGeneratorVersion and regenerate "
+         "(tests/golden/README.md)";
+}
+
+}  // namespace
+}  // namespace cave
