@@ -80,10 +80,10 @@ TEST(CaveModelCorpus, EveryModelIsAClosedManifoldFacingTheAir) {
             LaplacianSmooth(adj, lambda, p.smooth_iterations, &smooth.positions);
             p.lambda = lambda;
             ExpectClosedManifold(smooth, Describe(p));
-            // Smoothing shrinks the cave a little but keeps it enclosed by fronts.
+            // Smoothing moves the wall a little (rounding off rock bumps and formations
+            // alike) but keeps the cave enclosed by fronts.
             const double volume = -SignedVolume(smooth);
-            EXPECT_GT(volume, 0.8 * air) << Describe(p);
-            EXPECT_LE(volume, air * 1.0000001) << Describe(p);
+            EXPECT_NEAR(volume / air, 1.0, 0.2) << Describe(p);
           }
           // The model's own normals agree with its triangles' fronts.
           size_t agree = 0;
@@ -119,11 +119,18 @@ TEST(CaveModel, StalactitesMeetingStalagmitesBecomeClosedColumns) {
   const CaveModel without = GenerateModel(p);
   ExpectClosedManifold(with.blocky, "columns");
   ExpectClosedManifold(with.mesh, "columns smoothed");
-  // Columns join floor and ceiling: the genus grows (each column is a handle of the air
-  // region's surface) and the cave loses volume.
-  const MeshReport r = ValidateMesh(with.mesh);
-  EXPECT_LT(r.euler_characteristic, ValidateMesh(without.mesh).euler_characteristic);
+  // The columns take volume from the cave. (They need not raise the genus: columns that
+  // touch each other or a wall cut the air instead, and the flood fill keeps one side.)
   EXPECT_GT(with.classification.CountStone(), without.classification.CountStone());
+  // Some voxel column of the model is stone from the floor's anchor to the ceiling's
+  // through the middle height, where the cave without formations is air.
+  const int n = 32, mid = n / 2;
+  bool column = false;
+  for (int z = 0; z < n && !column; ++z)
+    for (int x = 0; x < n && !column; ++x)
+      column = !without.classification.Get(x, mid, z) && with.classification.Get(x, mid, z) &&
+               with.classification.Get(x, mid - 4, z) && with.classification.Get(x, mid + 4, z);
+  EXPECT_TRUE(column);
 }
 
 TEST(CaveModelCorpus, UnpatchedSmoothingOpensCracks) {
