@@ -1,0 +1,213 @@
+#include "proto/protocol_convert.h"
+
+#include "cave/protocol.pb.h"
+
+namespace cave {
+namespace {
+
+namespace p = protocol;
+
+glm::dvec3 FromPb(const pb::Vec3& v) {
+  return {v.x(), v.y(), v.z()};
+}
+void ToPb(const glm::dvec3& v, pb::Vec3* out) {
+  out->set_x(v.x);
+  out->set_y(v.y);
+  out->set_z(v.z);
+}
+ChunkKey FromPb(const pb::ChunkKey& k) {
+  return {k.x(), k.y(), k.z()};
+}
+void ToPb(const ChunkKey& k, pb::ChunkKey* out) {
+  out->set_x(k.x);
+  out->set_y(k.y);
+  out->set_z(k.z);
+}
+
+}  // namespace
+
+std::optional<p::ClientMessage> ParseClientMessage(std::string_view payload, std::string* error) {
+  pb::ClientMessage m;
+  if (!m.ParseFromArray(payload.data(), static_cast<int>(payload.size()))) {
+    *error = "not a parsable ClientMessage";
+    return std::nullopt;
+  }
+  switch (m.kind_case()) {
+    case pb::ClientMessage::kHello:
+      return p::Hello{m.hello().protocol_version(), m.hello().client_name()};
+    case pb::ClientMessage::kRegion: {
+      const pb::RegionRequest& r = m.region();
+      p::RegionRequest out;
+      out.request_id = r.request_id();
+      if (r.has_box()) {
+        out.kind = p::RegionRequest::Kind::kBox;
+        out.box_min = FromPb(r.box().min());
+        out.box_max = FromPb(r.box().max());
+      } else if (r.has_sphere()) {
+        out.kind = p::RegionRequest::Kind::kSphere;
+        out.centre = FromPb(r.sphere().centre());
+        out.radius = r.sphere().radius();
+      } else {
+        *error = "RegionRequest without a box or a sphere";
+        return std::nullopt;
+      }
+      if (r.has_focus()) out.focus = FromPb(r.focus());
+      out.held.reserve(static_cast<size_t>(r.held_size()));
+      for (const pb::HeldChunk& h : r.held()) out.held.push_back({FromPb(h.key()), h.hash()});
+      return out;
+    }
+    case pb::ClientMessage::kCancel:
+      return p::Cancel{m.cancel().request_id()};
+    case pb::ClientMessage::kPing:
+      return p::Ping{m.ping().nonce()};
+    case pb::ClientMessage::KIND_NOT_SET:
+      break;
+  }
+  *error = "ClientMessage with no known kind";
+  return std::nullopt;
+}
+
+std::string SerializeClientMessage(const p::ClientMessage& message) {
+  pb::ClientMessage m;
+  struct Visitor {
+    pb::ClientMessage* m;
+    void operator()(const p::Hello& h) const {
+      m->mutable_hello()->set_protocol_version(h.protocol_version);
+      m->mutable_hello()->set_client_name(h.client_name);
+    }
+    void operator()(const p::RegionRequest& r) const {
+      pb::RegionRequest* out = m->mutable_region();
+      out->set_request_id(r.request_id);
+      if (r.kind == p::RegionRequest::Kind::kBox) {
+        ToPb(r.box_min, out->mutable_box()->mutable_min());
+        ToPb(r.box_max, out->mutable_box()->mutable_max());
+      } else {
+        ToPb(r.centre, out->mutable_sphere()->mutable_centre());
+        out->mutable_sphere()->set_radius(r.radius);
+      }
+      if (r.focus) {
+        ToPb(*r.focus, out->mutable_focus());
+      }
+      for (const p::HeldChunk& h : r.held) {
+        pb::HeldChunk* held = out->add_held();
+        ToPb(h.key, held->mutable_key());
+        held->set_hash(h.hash);
+      }
+    }
+    void operator()(const p::Cancel& c) const { m->mutable_cancel()->set_request_id(c.request_id); }
+    void operator()(const p::Ping& ping) const { m->mutable_ping()->set_nonce(ping.nonce); }
+  };
+  std::visit(Visitor{&m}, message);
+  return m.SerializeAsString();
+}
+
+std::optional<p::ServerMessage> ParseServerMessage(std::string_view payload, std::string* error) {
+  pb::ServerMessage m;
+  if (!m.ParseFromArray(payload.data(), static_cast<int>(payload.size()))) {
+    *error = "not a parsable ServerMessage";
+    return std::nullopt;
+  }
+  switch (m.kind_case()) {
+    case pb::ServerMessage::kWorldInfo: {
+      const pb::WorldInfo& w = m.world_info();
+      p::WorldInfo out;
+      out.protocol_version = w.protocol_version();
+      out.generator_version = w.generator_version();
+      out.seed = w.seed();
+      out.voxel_size = w.voxel_size();
+      out.chunk_size = w.chunk_size();
+      out.bounds_min = FromPb(w.bounds_min());
+      out.bounds_max = FromPb(w.bounds_max());
+      out.spawn = FromPb(w.spawn());
+      const pb::ServerLimits& l = w.limits();
+      out.limits = {l.max_frame_bytes(),        l.max_chunks_per_request(),
+                    l.max_requests_in_flight(), l.max_chunks_in_flight(),
+                    l.max_send_queue_bytes(),   l.handshake_timeout_ms(),
+                    l.idle_timeout_ms()};
+      out.world_name = w.world_name();
+      return out;
+    }
+    case pb::ServerMessage::kChunk: {
+      const pb::Chunk& c = m.chunk();
+      if (c.encoding() != pb::MESH_ENCODING_CANONICAL) {
+        *error = "Chunk with an unknown mesh encoding";
+        return std::nullopt;
+      }
+      return p::ChunkData{c.request_id(), FromPb(c.key()), c.hash(), c.empty(), c.mesh()};
+    }
+    case pb::ServerMessage::kComplete: {
+      const pb::RegionComplete& c = m.complete();
+      return p::RegionComplete{c.request_id(), c.chunks_total(), c.chunks_sent(),
+                               c.chunks_skipped(), c.cancelled()};
+    }
+    case pb::ServerMessage::kError: {
+      const pb::Error& e = m.error();
+      return p::Error{e.request_id(), static_cast<p::ErrorCode>(e.code()), e.message(), e.fatal()};
+    }
+    case pb::ServerMessage::kPong:
+      return p::Pong{m.pong().nonce()};
+    case pb::ServerMessage::kGoodbye:
+      return p::Goodbye{m.goodbye().reason()};
+    case pb::ServerMessage::KIND_NOT_SET:
+      break;
+  }
+  *error = "ServerMessage with no known kind";
+  return std::nullopt;
+}
+
+std::string SerializeServerMessage(const p::ServerMessage& message) {
+  pb::ServerMessage m;
+  struct Visitor {
+    pb::ServerMessage* m;
+    void operator()(const p::WorldInfo& w) const {
+      pb::WorldInfo* out = m->mutable_world_info();
+      out->set_protocol_version(w.protocol_version);
+      out->set_generator_version(w.generator_version);
+      out->set_seed(w.seed);
+      out->set_voxel_size(w.voxel_size);
+      out->set_chunk_size(w.chunk_size);
+      ToPb(w.bounds_min, out->mutable_bounds_min());
+      ToPb(w.bounds_max, out->mutable_bounds_max());
+      ToPb(w.spawn, out->mutable_spawn());
+      pb::ServerLimits* l = out->mutable_limits();
+      l->set_max_frame_bytes(w.limits.max_frame_bytes);
+      l->set_max_chunks_per_request(w.limits.max_chunks_per_request);
+      l->set_max_requests_in_flight(w.limits.max_requests_in_flight);
+      l->set_max_chunks_in_flight(w.limits.max_chunks_in_flight);
+      l->set_max_send_queue_bytes(w.limits.max_send_queue_bytes);
+      l->set_handshake_timeout_ms(w.limits.handshake_timeout_ms);
+      l->set_idle_timeout_ms(w.limits.idle_timeout_ms);
+      out->set_world_name(w.world_name);
+    }
+    void operator()(const p::ChunkData& c) const {
+      pb::Chunk* out = m->mutable_chunk();
+      out->set_request_id(c.request_id);
+      ToPb(c.key, out->mutable_key());
+      out->set_hash(c.hash);
+      out->set_empty(c.empty);
+      out->set_encoding(pb::MESH_ENCODING_CANONICAL);
+      out->set_mesh(c.mesh);
+    }
+    void operator()(const p::RegionComplete& c) const {
+      pb::RegionComplete* out = m->mutable_complete();
+      out->set_request_id(c.request_id);
+      out->set_chunks_total(c.chunks_total);
+      out->set_chunks_sent(c.chunks_sent);
+      out->set_chunks_skipped(c.chunks_skipped);
+      out->set_cancelled(c.cancelled);
+    }
+    void operator()(const p::Error& e) const {
+      pb::Error* out = m->mutable_error();
+      out->set_request_id(e.request_id);
+      out->set_code(static_cast<pb::ErrorCode>(e.code));
+      out->set_message(e.message);
+      out->set_fatal(e.fatal);
+    }
+    void operator()(const p::Pong& pong) const { m->mutable_pong()->set_nonce(pong.nonce); }
+    void operator()(const p::Goodbye& g) const { m->mutable_goodbye()->set_reason(g.reason); }
+  };
+  std::visit(Visitor{&m}, message);
+  return m.SerializeAsString();
+}
+
+}  // namespace cave
