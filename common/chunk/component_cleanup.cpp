@@ -1,7 +1,6 @@
 #include "common/chunk/component_cleanup.h"
 
 #include <algorithm>
-#include <array>
 #include <cassert>
 #include <vector>
 
@@ -12,57 +11,73 @@ namespace cave {
 void FlipSmallComponents(VoxelGrid* grid, bool material, int extent, const glm::ivec3& window_lo,
                          const glm::ivec3& window_size, const glm::ivec3& count_lo,
                          const glm::ivec3& count_size, CleanupStats* stats) {
-  const glm::ivec3 lo = window_lo, hi = window_lo + window_size;  // [lo, hi)
+  const glm::ivec3 lo = window_lo, n = window_size;
   assert(lo.x >= 0 && lo.y >= 0 && lo.z >= 0);
-  assert(hi.x <= grid->nx() && hi.y <= grid->ny() && hi.z <= grid->nz());
-  VoxelGrid seen(grid->nx(), grid->ny(), grid->nz(), false);
-  std::vector<glm::ivec3> component, stack;
-  static constexpr std::array<std::array<int, 3>, 6> kSteps = {
-      {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}}};
-  auto on_border = [&](const glm::ivec3& v) {
-    return v.x == lo.x || v.y == lo.y || v.z == lo.z || v.x == hi.x - 1 || v.y == hi.y - 1 ||
-           v.z == hi.z - 1;
-  };
-  for (int z = lo.z; z < hi.z; ++z) {
-    for (int y = lo.y; y < hi.y; ++y) {
-      for (int x = lo.x; x < hi.x; ++x) {
-        if (seen.Get(x, y, z) || grid->Get(x, y, z) != material) continue;
-        // Collect the component (scan order makes (x, y, z) its smallest voxel in z, y, x
-        // order, which is the one that counts it).
-        component.clear();
-        stack.assign(1, glm::ivec3(x, y, z));
-        seen.Set(x, y, z, true);
-        bool touches_border = false;
-        glm::ivec3 bmin(x, y, z), bmax(x, y, z);
-        while (!stack.empty()) {
-          const glm::ivec3 v = stack.back();
-          stack.pop_back();
-          component.push_back(v);
-          touches_border = touches_border || on_border(v);
-          bmin = glm::min(bmin, v);
-          bmax = glm::max(bmax, v);
-          for (const auto& s : kSteps) {
-            const glm::ivec3 w = v + glm::ivec3(s[0], s[1], s[2]);
-            if (w.x < lo.x || w.y < lo.y || w.z < lo.z || w.x >= hi.x || w.y >= hi.y ||
-                w.z >= hi.z) {
-              continue;
-            }
-            if (seen.Get(w.x, w.y, w.z) || grid->Get(w.x, w.y, w.z) != material) continue;
-            seen.Set(w.x, w.y, w.z, true);
-            stack.push_back(w);
-          }
+  assert(lo.x + n.x <= grid->nx() && lo.y + n.y <= grid->ny() && lo.z + n.z <= grid->nz());
+  // The window as one byte per voxel (bit 0: of `material`, bit 1: seen), indexed
+  // x + n.x * (y + n.y * z): flat indices make the search several times faster than
+  // bit lookups with coordinates.
+  const size_t sx = 1, sy = static_cast<size_t>(n.x), sz = sy * static_cast<size_t>(n.y);
+  std::vector<uint8_t> cell(sz * static_cast<size_t>(n.z));
+  size_t i = 0;
+  for (int z = 0; z < n.z; ++z)
+    for (int y = 0; y < n.y; ++y)
+      for (int x = 0; x < n.x; ++x) {
+        cell[i++] = grid->Get(lo.x + x, lo.y + y, lo.z + z) == material ? 1 : 0;
+      }
+  // One material only: the single component (if any) fills the window and touches its
+  // border, so nothing flips. Most of a world's windows are solid rock.
+  const size_t ones = static_cast<size_t>(std::count(cell.begin(), cell.end(), uint8_t{1}));
+  if (ones == 0 || ones == cell.size()) return;
+  std::vector<uint32_t> component, stack;
+  for (size_t start = 0; start < cell.size(); ++start) {
+    if (cell[start] != 1) continue;
+    component.clear();
+    stack.assign(1, static_cast<uint32_t>(start));
+    cell[start] |= 2;
+    bool touches_border = false;
+    glm::ivec3 bmin(n), bmax(-1);
+    while (!stack.empty()) {
+      const uint32_t v = stack.back();
+      stack.pop_back();
+      component.push_back(v);
+      const int x = static_cast<int>(v % sy), y = static_cast<int>((v / sy) % n.y),
+                z = static_cast<int>(v / sz);
+      bmin = glm::min(bmin, glm::ivec3(x, y, z));
+      bmax = glm::max(bmax, glm::ivec3(x, y, z));
+      if (x == 0 || y == 0 || z == 0 || x == n.x - 1 || y == n.y - 1 || z == n.z - 1) {
+        touches_border = true;
+      }
+      auto visit = [&](bool inside, size_t w) {
+        if (inside && cell[w] == 1) {
+          cell[w] |= 2;
+          stack.push_back(static_cast<uint32_t>(w));
         }
-        const glm::ivec3 span = bmax - bmin + 1;
-        if (touches_border || span.x >= extent || span.y >= extent || span.z >= extent) continue;
-        for (const glm::ivec3& v : component) grid->Set(v.x, v.y, v.z, !material);
-        if (stats != nullptr) {
-          ++stats->components_flipped;
-          stats->voxels_flipped += component.size();
-          const glm::ivec3 c(x, y, z), cl = count_lo, ch = count_lo + count_size;
-          if (c.x >= cl.x && c.y >= cl.y && c.z >= cl.z && c.x < ch.x && c.y < ch.y && c.z < ch.z) {
-            ++stats->components_counted;
-          }
-        }
+      };
+      visit(x > 0, v - sx);
+      visit(x < n.x - 1, v + sx);
+      visit(y > 0, v - sy);
+      visit(y < n.y - 1, v + sy);
+      visit(z > 0, v - sz);
+      visit(z < n.z - 1, v + sz);
+    }
+    const glm::ivec3 span = bmax - bmin + 1;
+    if (touches_border || span.x >= extent || span.y >= extent || span.z >= extent) continue;
+    for (uint32_t v : component) {
+      grid->Set(lo.x + static_cast<int>(v % sy), lo.y + static_cast<int>((v / sy) % n.y),
+                lo.z + static_cast<int>(v / sz), !material);
+    }
+    if (stats != nullptr) {
+      ++stats->components_flipped;
+      stats->voxels_flipped += component.size();
+      // Scan order makes `start` the component's smallest voxel in (z, y, x) order,
+      // the one that counts it.
+      const glm::ivec3 c =
+          lo + glm::ivec3(static_cast<int>(start % sy), static_cast<int>((start / sy) % n.y),
+                          static_cast<int>(start / sz));
+      const glm::ivec3 cl = count_lo, ch = count_lo + count_size;
+      if (c.x >= cl.x && c.y >= cl.y && c.z >= cl.z && c.x < ch.x && c.y < ch.y && c.z < ch.z) {
+        ++stats->components_counted;
       }
     }
   }
