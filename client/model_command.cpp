@@ -21,8 +21,8 @@ CliArgs ModelFlags() {
   args.AddValue("foundation", "sphere | box (default sphere)");
   args.AddValue("depth", "octree depth D, the root counting as 1: 2^(D-1) voxels a side (7)");
   args.AddValue("noise", "perlin | simplex (perlin)");
-  args.AddValue("frequency", "noise periods across the model (3)");
-  args.AddValue("octaves", "fractal octaves, 1..16 (4)");
+  args.AddValue("frequency", "noise periods across the model (6)");
+  args.AddValue("octaves", "fractal octaves, 1..16 (5)");
   args.AddValue("bias", "bias b of the distribution function, 0 < b < 1 (0.05)");
   args.AddValue("seed", "world seed, a whole number (1)");
   args.AddValue("smooth-iterations", "Laplacian smoothing passes K, 0 = blocky (4)");
@@ -211,9 +211,11 @@ int RunModelCommand(int argc, char** argv, int first) {
     RenderOptions options;
     options.wireframe = args.Has("wireframe");
     if (args.Value("view").value_or("cutaway") == "inside") {
-      // From the foundation's core, where the air seed is, looking across the cave.
+      // Near the floor toward one side of the cave around the foundation's core (where
+      // the air seed is), looking back across it: from the core itself every wall is
+      // about equally far, which shows no depth.
       const double c = 0.5 * (1 << (params.depth - 1));
-      options.camera = InsideCamera(glm::dvec3(c), glm::dvec3(1.0, -0.35, 0.6));
+      options.camera = CaveInteriorCamera(model.mesh, glm::dvec3(c));
       options.cutaway = false;
     } else {
       options.camera = CutawayCamera(model.mesh);

@@ -7,4 +7,4 @@ cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 bash scripts/build.sh release
 mkdir -p out
-./build/release/bin/cave-client model --out out/cave.ply --stats out/cave.json --png out/cave.png
+./build/release/bin/cave-client model --stalactites --out out/cave.ply --stats out/cave.json --png out/cave.png

@@ -29,9 +29,11 @@ enum class FoundationKind { kSphere, kBox };
 struct ModelParams {
   FoundationKind foundation = FoundationKind::kSphere;
   int depth = 7;
-  // Defaults chosen by eye against Figs. 3.24 and 3.31: four octaves from three periods
-  // across the model give a rough wall with a few arches, not a noise soup.
-  NoiseParams noise{NoiseKind::kPerlin, 1, 3.0, 4};
+  // Defaults chosen by eye against Figs. 3.24 and 3.31 (cut-away pictures of the depth 7
+  // model): five octaves from six periods across the model give rough walls with a few
+  // arches and some floating rock and pockets for the cleanups to remove; three periods
+  // and four octaves gave a smooth ball.
+  NoiseParams noise{NoiseKind::kPerlin, 1, 6.0, 5};
   double bias = 0.05;  // the setting of Tables 3.6-3.9
   int smooth_iterations = 4;
   double lambda = 0.5;  // the thesis's "typically 0.5" (4.1)

@@ -2,21 +2,34 @@
 // Fig. 5.10 (solid walls, optionally with the wireframe over them), seen from outside
 // with the near half cut away or from a point inside the cave.
 //
-// Pipeline: perspective projection, clipping of every triangle against the near (or
-// cut-away) plane in view space, supersampled z-buffer rasterisation, then lighting of
-// the visible samples with their interpolated normals (mesh normals when present, else
-// flat face normals). The light is a warm key light from above, a neutral headlight at
-// the eye and a sky/ground ambient over a rock colour tinted by height (y is up, as in
-// the octree). Depth cues: darkening over the visible distance range, and an unsharp
-// mask of the depth buffer that darkens hollows and creases (a cheap ambient
-// occlusion). Front faces (the air side) are the cave walls; back faces (the rock
-// side) are culled or drawn dark red-brown.
+// Pipeline: perspective projection, clipping of every triangle against the near plane
+// (and the cut-away plane), supersampled z-buffer rasterisation of both faces, the rock
+// block of the cut-away view, ink outlines, then lighting of the visible samples with
+// their interpolated normals (mesh normals when present, else flat face normals).
 //
-// Memory: about 18 bytes per sample plus 32 per pixel (130 MB at the default 1280 x 960
-// with 2 x 2 supersampling); time about 0.3 to 0.8 s for a million triangles.
+// Front faces (the air side) are the cave walls, in a warm limestone colour tinted by
+// height (y is up, as in the octree) with a fine noise grain. Everything on the stone
+// side is rock, in a dark cool grey with faint bedding layers: back faces, and in the
+// cut-away view the block of stone around the cave, whose flat section where the cut
+// passes through the rock frames the opening into the cave.
+//
+// Light: a torch near the eye whose strength falls off with distance, a directional
+// key light from above, and a sky/ground ambient darkened by screen-space ambient
+// occlusion from the depth buffer. Cut-away view: the key light shines in through the
+// cut, a little above the eye's direction, and casts soft shadows from a shadow map, so
+// the upper walls behind the rim lie in shade; walls darken with their depth behind
+// the cut, so the hollow reads as a hollow. Inside view: mostly the torch (inside a
+// closed cave a shadowed key light would leave everything dark, so it is a weak
+// unshadowed fill), darkening with distance. A soft highlight roll-off then gamma
+// encoding finish both.
+//
+// Memory: about 18 bytes per sample plus 30 per pixel and a 16 MB shadow map (about
+// 130 MB at the default 1280 x 960 with 2 x 2 supersampling). Time for 100k triangles
+// at that size: about 0.5 s cut away, 0.7 s inside (one core).
 //
 // Deterministic: single-threaded, triangles drawn in mesh order with a strict depth
-// test, so the same mesh and options always give the same pixels.
+// test, no random numbers (sample patterns are fixed), so the same mesh and options
+// always give the same pixels.
 //
 // Thread safety: pure functions; concurrent calls are safe.
 #pragma once
@@ -30,21 +43,32 @@ namespace cave {
 
 struct Camera {
   glm::dvec3 eye{0.0, 0.0, 1.0};
-  glm::dvec3 target{0.0};        // looked at; the cut-away plane passes through it
+  glm::dvec3 target{0.0};        // looked at
   glm::dvec3 up{0.0, 1.0, 0.0};  // need not be orthogonal to the view direction
   double fov_degrees = 60.0;     // vertical field of view
 };
 
-// Outside the mesh's bounding box, looking at its centre from the front (+z), a little
-// to the right and from above, at the distance where the part of the box left by the
-// cut-away fills a 45 degree field of view. An empty mesh is treated as the unit cube
-// at the origin.
+// Outside the mesh, in front (+z), 40 degrees to the right and 35 degrees above,
+// looking down at the cut-away view of RenderOptions::cutaway: the cut is the plane z =
+// centre of the mesh's bounding box, seen at an angle, with the block's top and right
+// side in view too. Framed so the rock block left by the cut fills a 45 degree field of
+// view. An empty mesh is treated as the unit cube at the origin.
 Camera CutawayCamera(const Mesh& mesh);
 
-// At `eye` looking along `look_dir` (any length > 0) with a wide 75 degree view; up is
-// +y unless the view is nearly vertical, then +z. The target is one unit ahead, so use
-// cutaway = false with it.
+// At `eye` looking along `look_dir` (any length > 0) with a wide 85 degree view; up is
+// +y unless the view is nearly vertical, then +z. The target is one unit ahead; use it
+// with cutaway = false.
 Camera InsideCamera(const glm::dvec3& eye, const glm::dvec3& look_dir);
+
+// A view from inside the cave around `core` (a point in its air, such as the seed of
+// the air flood fill) that shows the walls and floor receding: standing 85% of the way
+// from the core to the wall behind it (toward -x and a little -z), at an eye height of
+// 12% of the floor-to-ceiling height there, looking back past the core and to the
+// side. The walls are found by casting rays against the mesh (time linear in its
+// triangles, a few ms for 100k); the eye stays on segments that are in the cave's air.
+// If no wall is hit behind the core (an empty or open mesh), InsideCamera at the core
+// looking the same way. Use it with cutaway = false.
+Camera CaveInteriorCamera(const Mesh& mesh, const glm::dvec3& core);
 
 struct RenderOptions {
   int width = 1280, height = 960;  // pixels, 1..16384 each
@@ -52,11 +76,18 @@ struct RenderOptions {
   // Dark lines on every mesh edge, over the shaded surface (distance to the edge in
   // screen space, so hidden edges stay hidden).
   bool wireframe = false;
-  // Cut away everything nearer than the plane through camera.target facing the camera
-  // (triangles crossing it are clipped), so the interior is visible from outside.
+  // true: the view from outside. The cut is the plane through the centre of the
+  // bounding box of the mesh's triangles, perpendicular to the coordinate axis closest
+  // to the view direction; everything on the eye's side of it is removed (triangles
+  // crossing it are clipped). The stone is shown as a block: that bounding box grown by
+  // 5% of its largest side on every side, minus the removed half. Where the cut passes
+  // through the cave's air, the walls behind are seen through the opening; everywhere
+  // else the block's faces are drawn as rock, so the cut reads as a flat section of
+  // stone around the opening. (This relies on the mesh being closed: the first surface
+  // behind a point of the cut in the rock shows its back.) If the eye is inside the
+  // block, no block is drawn.
+  // false: the inside view, nothing removed, lit mostly by the torch near the eye.
   bool cutaway = true;
-  // true: back faces are not drawn; false: they are drawn in a dark rock colour.
-  bool cull_back_faces = true;
   // Samples per pixel along each axis (1..4); 2 gives smooth edges and lines.
   int supersampling = 2;
 };
