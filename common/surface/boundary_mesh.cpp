@@ -16,14 +16,49 @@ namespace {
 
 using TriangleKeys = std::array<SurfaceVertex, 3>;
 
-bool KeyLess(const glm::ivec3& a, const glm::ivec3& b) {
-  return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z);
-}
+// Face corners sorted three ways, one per axis, so that the corners lying on any
+// axis-parallel lattice line come out as one sorted run.
+class CornerIndex {
+ public:
+  explicit CornerIndex(std::vector<glm::ivec3> corners) {
+    for (int axis = 0; axis < 3; ++axis) {
+      by_axis_[axis] = corners;
+      std::sort(by_axis_[axis].begin(), by_axis_[axis].end(), Less(axis));
+      by_axis_[axis].erase(std::unique(by_axis_[axis].begin(), by_axis_[axis].end()),
+                           by_axis_[axis].end());
+    }
+  }
+
+  // Coordinates along `axis` of the corners on the line through p parallel to `axis`,
+  // strictly between lo and hi, ascending.
+  void OnLine(const glm::ivec3& p, int axis, int lo, int hi, std::vector<int>* out) const {
+    out->clear();
+    const std::vector<glm::ivec3>& v = by_axis_[axis];
+    glm::ivec3 first = p;
+    first[axis] = lo + 1;
+    for (auto it = std::lower_bound(v.begin(), v.end(), first, Less(axis)); it != v.end(); ++it) {
+      if ((*it)[(axis + 1) % 3] != p[(axis + 1) % 3] ||
+          (*it)[(axis + 2) % 3] != p[(axis + 2) % 3] || (*it)[axis] >= hi) {
+        break;
+      }
+      out->push_back((*it)[axis]);
+    }
+  }
+
+ private:
+  struct Less {
+    int axis;
+    bool operator()(const glm::ivec3& a, const glm::ivec3& b) const {
+      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+      return std::tie(a[u], a[v], a[axis]) < std::tie(b[u], b[v], b[axis]);
+    }
+  };
+  std::array<std::vector<glm::ivec3>, 3> by_axis_;
+};
 
 class FaceMesher {
  public:
-  FaceMesher(const Occupancy& occupancy, const std::vector<glm::ivec3>* corners,
-             BoundaryMeshStats* stats)
+  FaceMesher(const Occupancy& occupancy, const CornerIndex* corners, BoundaryMeshStats* stats)
       : occ_(occupancy), corners_(corners), stats_(stats) {}
 
   // The four corners of `f`, counter-clockwise seen from the air.
@@ -59,7 +94,7 @@ class FaceMesher {
     std::array<std::vector<uint32_t>, 4> edge;
     if (patch) {
       for (int i = 0; i < 4; ++i) {
-        EdgePoints(f, c[i] * 2, c[(i + 1) % 4] * 2, &edge[i]);
+        EdgePoints(f, c[i], c[(i + 1) % 4], &edge[i]);
       }
     }
     tris_.clear();
@@ -69,35 +104,38 @@ class FaceMesher {
   }
 
  private:
-  bool IsCorner(const glm::ivec3& key2) const {
-    return std::binary_search(corners_->begin(), corners_->end(), key2, KeyLess);
-  }
-
-  // Fig. 4.4 on integer keys (a2, b2 in half-voxel units), appending the interior
-  // points of the edge in order from a2 to b2 as local indices.
-  void EdgePoints(const BoundaryFace& f, const glm::ivec3& a2, const glm::ivec3& b2,
+  // The points of face f's edge from a to b (lattice points) that split it, in order
+  // from a to b, as local indices:
+  // - every lattice point of the edge where any face has a corner (a T-junction), as
+  //   f's own vertex there. Fig. 4.4 finds them by recursive midpoint search, assuming
+  //   that if an edge holds any such point its midpoint is one; that fails where the
+  //   faces across the edge cover only part of it (a small cell against the edge
+  //   between two large faces), so we take all corners on the edge's line instead;
+  // - the per-air-side midpoint of every unit piece of the edge whose four voxels
+  //   alternate stone and air (corner_fans.h).
+  void EdgePoints(const BoundaryFace& f, const glm::ivec3& a, const glm::ivec3& b,
                   std::vector<uint32_t>* out) {
-    const glm::ivec3 d = b2 - a2;
+    const glm::ivec3 d = b - a;
     const int axis = d.x != 0 ? 0 : (d.y != 0 ? 1 : 2);
-    const int length2 = std::abs(d[axis]);
-    const glm::ivec3 mid2 = (a2 + b2) / 2;
-    // Fig. 4.4 asks whether the midpoint "exists in vertexList": any vertex there, of
-    // any sheet. The face then takes its own fan's vertex at that point, so that two
-    // sheets touching along an edge both have a vertex wherever either has one.
-    if (length2 >= 4 && IsCorner(mid2)) {
-      const SurfaceVertex m = VertexAt(f, mid2 / 2);
-      EdgePoints(f, a2, mid2, out);
-      Add(m, out);
-      ++stats_->tjunctions_split;
-      EdgePoints(f, mid2, b2, out);
-      return;
-    }
-    // No vertex inside: the voxels around the edge are the same all along it. If they
-    // alternate, the face gets its own air side's midpoint.
-    int code = -1;
-    if (AlternatingAirSide(f, glm::min(a2, b2) / 2, axis, &code)) {
-      Add(SurfaceVertex{mid2, static_cast<uint8_t>(kMidpointCopyBase + code)}, out);
-      ++stats_->alternating_edge_splits;
+    const int step = d[axis] > 0 ? 1 : -1;
+    corners_->OnLine(a, axis, std::min(a[axis], b[axis]), std::max(a[axis], b[axis]), &line_);
+    if (step < 0) std::reverse(line_.begin(), line_.end());
+    size_t next_corner = 0;
+    glm::ivec3 p = a;
+    while (p != b) {
+      glm::ivec3 q = p;
+      q[axis] += step;
+      int code = -1;
+      if (AlternatingAirSide(f, glm::min(p, q), axis, &code)) {
+        Add(SurfaceVertex{p + q, static_cast<uint8_t>(kMidpointCopyBase + code)}, out);
+        ++stats_->alternating_edge_splits;
+      }
+      if (q != b && next_corner < line_.size() && line_[next_corner] == q[axis]) {
+        Add(VertexAt(f, q), out);
+        ++stats_->tjunctions_split;
+        ++next_corner;
+      }
+      p = q;
     }
   }
 
@@ -131,7 +169,8 @@ class FaceMesher {
   }
 
   const Occupancy& occ_;
-  const std::vector<glm::ivec3>* corners_;
+  const CornerIndex* corners_;
+  std::vector<int> line_;
   BoundaryMeshStats* stats_;
   std::vector<SurfaceVertex> local_;
   std::vector<Triangle> tris_;
@@ -145,14 +184,13 @@ LatticeMesh BuildBoundaryMesh(const std::vector<BoundaryFace>& faces, const Occu
   BoundaryMeshStats local_stats;
   local_stats.faces = faces.size();
   local_stats.triangles_before_patch = 2 * faces.size();
-  // The corner positions of all faces (in key units): what the midpoint search asks for.
-  std::vector<glm::ivec3> corners;
-  corners.reserve(4 * faces.size());
+  // The corner positions of all faces: the points the edge search looks for.
+  std::vector<glm::ivec3> corner_points;
+  corner_points.reserve(4 * faces.size());
   for (const BoundaryFace& f : faces) {
-    for (const glm::ivec3& p : FaceMesher::Corners(f)) corners.push_back(p * 2);
+    for (const glm::ivec3& p : FaceMesher::Corners(f)) corner_points.push_back(p);
   }
-  std::sort(corners.begin(), corners.end(), KeyLess);
-  corners.erase(std::unique(corners.begin(), corners.end()), corners.end());
+  const CornerIndex corners(std::move(corner_points));
   FaceMesher mesher(occupancy, &corners, &local_stats);
 
   std::vector<TriangleKeys> keyed;
@@ -165,7 +203,7 @@ LatticeMesh BuildBoundaryMesh(const std::vector<BoundaryFace>& faces, const Occu
 
   // Canonical numbering: vertices sorted by (key, copy).
   LatticeMesh mesh;
-  mesh.vertices.reserve(corners.size());
+  mesh.vertices.reserve(keyed.size());
   for (const TriangleKeys& t : keyed) mesh.vertices.insert(mesh.vertices.end(), t.begin(), t.end());
   std::sort(mesh.vertices.begin(), mesh.vertices.end());
   mesh.vertices.erase(std::unique(mesh.vertices.begin(), mesh.vertices.end()), mesh.vertices.end());

@@ -3,13 +3,14 @@
 // corner-fan rule of corner_fans.h.
 //
 // Each boundary face is a quad of its four corners, counter-clockwise seen from the air,
-// cut along its 0-2 diagonal. With `patch`, every point that lies on a face's edge and
-// is a vertex of the surface is found by the recursive midpoint search of Fig. 4.4 on
-// integer keys (node edges halve exactly, so no float comparison is involved; a vertex
-// can only sit at a dyadic point of an edge, and if any does, the midpoint is one), and
-// the face's triangles are split through them (crack_patch.h). The search also inserts
-// the per-air-side midpoints of alternating edges, which keeps such an edge's two pairs
-// of faces from sharing one edge.
+// cut along its 0-2 diagonal. With `patch`, every lattice point of a face's edge where
+// any face has a corner (a T-junction, Fig. 4.3) is found on integer keys, never by
+// float comparison, and the face's triangles are split through them (crack_patch.h,
+// Figs. 4.5-4.7). Fig. 4.4 finds those points by recursive midpoint search; we query all
+// corners on the edge's line instead, because the midpoint property the search relies
+// on fails where the faces across an edge cover only part of it (see EdgePoints). The
+// same pass inserts the per-air-side midpoints of alternating edges, which keeps such an
+// edge's two pairs of faces from sharing one edge.
 //
 // Without `patch` faces are two triangles each: smoothing then opens the cracks of
 // Fig. 4.1, which is what `cave-client model --no-patch` shows.

@@ -22,7 +22,10 @@ namespace cave {
 
 // Bumped whenever any chunk's bytes change for the same spec (tests/golden holds hashes
 // per version; see tests/golden/README.md for how to regenerate).
-inline constexpr uint32_t kGeneratorVersion = 1;
+//   1: first chunked pipeline.
+//   2: T-junction points found by a query over the edge's line, not by midpoint search
+//      (boundary_mesh.h); alternating unit pieces of long edges split.
+inline constexpr uint32_t kGeneratorVersion = 2;
 
 // A chamber or passage of the cave system. `core` in [0, 1) widens the part of the
 // primitive that is certainly air: the normalised distance the distribution function
