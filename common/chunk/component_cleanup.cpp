@@ -29,15 +29,34 @@ void FlipSmallComponents(VoxelGrid* grid, bool material, int extent, const glm::
   // border, so nothing flips. Most of a world's windows are solid rock.
   const size_t ones = static_cast<size_t>(std::count(cell.begin(), cell.end(), uint8_t{1}));
   if (ones == 0 || ones == cell.size()) return;
+  // Voxels that are certainly in a kept component (bit 2): runs along x of `extent` or
+  // more, and runs touching the window's x ends. A search that reaches one of them, the
+  // border, or a span of `extent` stops early and marks what it saw as kept; so the big
+  // masses (the rock around a cave) are never searched voxel by voxel.
+  for (size_t row = 0; row < cell.size(); row += sy) {
+    int x = 0;
+    while (x < n.x) {
+      if ((cell[row + x] & 1) == 0) {
+        ++x;
+        continue;
+      }
+      int end = x;
+      while (end < n.x && (cell[row + end] & 1) != 0) ++end;
+      if (end - x >= extent || x == 0 || end == n.x) {
+        for (int k = x; k < end; ++k) cell[row + k] |= 4;
+      }
+      x = end;
+    }
+  }
   std::vector<uint32_t> component, stack;
   for (size_t start = 0; start < cell.size(); ++start) {
-    if (cell[start] != 1) continue;
+    if (cell[start] != 1) continue;  // not the material, seen, or known to be kept
     component.clear();
     stack.assign(1, static_cast<uint32_t>(start));
     cell[start] |= 2;
-    bool touches_border = false;
+    bool kept = false;
     glm::ivec3 bmin(n), bmax(-1);
-    while (!stack.empty()) {
+    while (!stack.empty() && !kept) {
       const uint32_t v = stack.back();
       stack.pop_back();
       component.push_back(v);
@@ -45,14 +64,15 @@ void FlipSmallComponents(VoxelGrid* grid, bool material, int extent, const glm::
                 z = static_cast<int>(v / sz);
       bmin = glm::min(bmin, glm::ivec3(x, y, z));
       bmax = glm::max(bmax, glm::ivec3(x, y, z));
-      if (x == 0 || y == 0 || z == 0 || x == n.x - 1 || y == n.y - 1 || z == n.z - 1) {
-        touches_border = true;
-      }
+      const glm::ivec3 span = bmax - bmin + 1;
+      kept = x == 0 || y == 0 || z == 0 || x == n.x - 1 || y == n.y - 1 || z == n.z - 1 ||
+             span.x >= extent || span.y >= extent || span.z >= extent;
       auto visit = [&](bool inside, size_t w) {
-        if (inside && cell[w] == 1) {
-          cell[w] |= 2;
-          stack.push_back(static_cast<uint32_t>(w));
-        }
+        if (!inside || (cell[w] & 1) == 0) return;
+        if ((cell[w] & 4) != 0) kept = true;  // joins a component known to be kept
+        if ((cell[w] & 6) != 0) return;
+        cell[w] |= 2;
+        stack.push_back(static_cast<uint32_t>(w));
       };
       visit(x > 0, v - sx);
       visit(x < n.x - 1, v + sx);
@@ -61,8 +81,12 @@ void FlipSmallComponents(VoxelGrid* grid, bool material, int extent, const glm::
       visit(z > 0, v - sz);
       visit(z < n.z - 1, v + sz);
     }
-    const glm::ivec3 span = bmax - bmin + 1;
-    if (touches_border || span.x >= extent || span.y >= extent || span.z >= extent) continue;
+    if (kept) {
+      // Everything this search reached belongs to a kept component.
+      for (uint32_t v : component) cell[v] |= 4;
+      for (uint32_t v : stack) cell[v] |= 4;
+      continue;
+    }
     for (uint32_t v : component) {
       grid->Set(lo.x + static_cast<int>(v % sy), lo.y + static_cast<int>((v / sy) % n.y),
                 lo.z + static_cast<int>(v / sz), !material);
