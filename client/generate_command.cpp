@@ -15,6 +15,7 @@
 #include "client/cli_args.h"
 #include "common/chunk/chunk_generator.h"
 #include "common/chunk/chunk_weld.h"
+#include "common/chunk/region.h"
 #include "common/mesh/mesh_writer.h"
 #include "common/render/mesh_renderer.h"
 #include "common/render/png_writer.h"
@@ -86,25 +87,23 @@ int RunGenerateCommand(int argc, char** argv, int first) {
   if (threads < 1 || threads > 256) return Fail("--threads must be between 1 and 256");
   const bool quiet = args.Has("quiet");
 
-  // The chunks meeting the box.
+  // The chunks meeting the box (common/chunk/region.h: the server streams the same set).
   const double vs = world->spec().voxel_size;
   const int s = world->spec().chunk_size;
-  glm::ivec3 lo_chunk, hi_chunk;
+  glm::dvec3 lo, hi;
   for (int a = 0; a < 3; ++a) {
-    const double lo = std::min(box[a], box[a + 3]), hi = std::max(box[a], box[a + 3]);
-    if (std::abs(lo) > 1e7 || std::abs(hi) > 1e7) return Fail("--box coordinates beyond 10^7 m");
-    lo_chunk[a] = static_cast<int>(std::floor(lo / vs / s));
-    hi_chunk[a] = static_cast<int>(std::floor(hi / vs / s));
+    lo[a] = std::min(box[a], box[a + 3]);
+    hi[a] = std::max(box[a], box[a + 3]);
+    if (std::abs(lo[a]) > 1e7 || std::abs(hi[a]) > 1e7) {
+      return Fail("--box coordinates beyond 10^7 m");
+    }
   }
-  const glm::i64vec3 count = glm::i64vec3(hi_chunk - lo_chunk) + int64_t{1};
-  if (count.x * count.y * count.z > static_cast<int64_t>(kMaxChunks)) {
-    return Fail("the box meets " + std::to_string(count.x * count.y * count.z) +
-                " chunks; the limit is " + std::to_string(kMaxChunks));
+  const uint64_t count = ChunkRangeOfBox(lo, hi, vs, s).Count();
+  if (count > kMaxChunks) {
+    return Fail("the box meets " + std::to_string(count) + " chunks; the limit is " +
+                std::to_string(kMaxChunks));
   }
-  std::vector<ChunkKey> keys;
-  for (int z = lo_chunk.z; z <= hi_chunk.z; ++z)
-    for (int y = lo_chunk.y; y <= hi_chunk.y; ++y)
-      for (int x = lo_chunk.x; x <= hi_chunk.x; ++x) keys.push_back({x, y, z});
+  const std::vector<ChunkKey> keys = ChunksOfBox(lo, hi, vs, s);
 
   // Generate on a pool of workers, with progress.
   const auto start = std::chrono::steady_clock::now();

@@ -2,7 +2,7 @@
 # Generated headers land in ${CMAKE_CURRENT_BINARY_DIR}/generated and are included as
 # "cave/world.pb.h"; common/ never includes them.
 add_library(cave_proto STATIC cave/world.proto cave/protocol.proto world_spec_convert.cpp
-  protocol_convert.cpp frame_codec.cpp
+  protocol_convert.cpp frame_codec.cpp protobuf_logging.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_world_text.cpp)
 set(CAVE_PROTO_OUT ${CMAKE_CURRENT_BINARY_DIR}/generated)
 file(MAKE_DIRECTORY ${CAVE_PROTO_OUT})

@@ -6,6 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
   clang clang-format
+  libclang-rt-14-dev  # libFuzzer and the sanitizer runtimes for clang (only recommended by clang-14)
   libasio-dev
   libprotobuf-dev protobuf-compiler
   libglm-dev

@@ -18,11 +18,21 @@ target_compile_definitions(cave_proto_tests PRIVATE
   CAVE_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 gtest_discover_tests(cave_proto_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
+# Unit tests of the server's parts (handler, cache, scheduler, config), no sockets.
+file(GLOB_RECURSE CAVE_SERVER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/server/*_test.cpp)
+add_executable(cave_server_tests ${CAVE_SERVER_TESTS})
+target_link_libraries(cave_server_tests PRIVATE cave_server_lib GTest::gtest GTest::gtest_main)
+target_compile_definitions(cave_server_tests PRIVATE
+  CAVE_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+gtest_discover_tests(cave_server_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
 # Integration tests run the real programs (cave-client, cave-server) as processes.
 file(GLOB_RECURSE CAVE_CLIENT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/client/*_test.cpp)
 if(CAVE_CLIENT_TESTS)
   add_executable(cave_client_tests ${CAVE_CLIENT_TESTS})
-  target_link_libraries(cave_client_tests PRIVATE cave_common GTest::gtest GTest::gtest_main)
+  # cave_client_lib: the raw-protocol test clients use client/net/stream_client.h
+  # (and through it cave_proto and cave_common).
+  target_link_libraries(cave_client_tests PRIVATE cave_client_lib GTest::gtest GTest::gtest_main)
   target_compile_definitions(cave_client_tests PRIVATE
     CAVE_CLIENT_BIN="$<TARGET_FILE:cave-client>"
     CAVE_SERVER_BIN="$<TARGET_FILE:cave-server>"

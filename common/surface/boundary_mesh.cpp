@@ -23,7 +23,7 @@ class CornerIndex {
   explicit CornerIndex(std::vector<glm::ivec3> corners) {
     for (int axis = 0; axis < 3; ++axis) {
       by_axis_[axis] = corners;
-      std::sort(by_axis_[axis].begin(), by_axis_[axis].end(), Less(axis));
+      std::sort(by_axis_[axis].begin(), by_axis_[axis].end(), Less{axis});
       by_axis_[axis].erase(std::unique(by_axis_[axis].begin(), by_axis_[axis].end()),
                            by_axis_[axis].end());
     }
@@ -36,7 +36,7 @@ class CornerIndex {
     const std::vector<glm::ivec3>& v = by_axis_[axis];
     glm::ivec3 first = p;
     first[axis] = lo + 1;
-    for (auto it = std::lower_bound(v.begin(), v.end(), first, Less(axis)); it != v.end(); ++it) {
+    for (auto it = std::lower_bound(v.begin(), v.end(), first, Less{axis}); it != v.end(); ++it) {
       if ((*it)[(axis + 1) % 3] != p[(axis + 1) % 3] ||
           (*it)[(axis + 2) % 3] != p[(axis + 2) % 3] || (*it)[axis] >= hi) {
         break;

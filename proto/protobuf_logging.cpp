@@ -1,0 +1,11 @@
+#include "proto/protobuf_logging.h"
+
+#include <google/protobuf/stubs/logging.h>
+
+namespace cave {
+
+void SilenceProtobufLogging() {
+  google::protobuf::SetLogHandler(nullptr);
+}
+
+}  // namespace cave

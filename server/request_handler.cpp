@@ -1,0 +1,358 @@
+#include "server/request_handler.h"
+
+#include <cassert>
+#include <cmath>
+#include <utility>
+
+#include <spdlog/spdlog.h>
+
+#include "common/chunk/region.h"
+
+namespace cave {
+namespace {
+
+namespace p = protocol;
+
+bool Finite(const glm::dvec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+bool Inside(const glm::dvec3& v, const glm::dvec3& lo, const glm::dvec3& hi) {
+  return v.x >= lo.x && v.y >= lo.y && v.z >= lo.z && v.x <= hi.x && v.y <= hi.y && v.z <= hi.z;
+}
+
+// Client text in logs: bounded and printable.
+std::string Printable(const std::string& s) {
+  std::string out;
+  for (char c : s.substr(0, 64)) out.push_back(c >= 0x20 && c < 0x7f ? c : '?');
+  return out;
+}
+
+}  // namespace
+
+RequestHandler::RequestHandler(const ServerConfig& config, p::WorldInfo world, uint64_t connection,
+                               ChunkSource* source, HandlerOutput* output, Poster post,
+                               ServerStats* stats)
+    : config_(config),
+      world_(std::move(world)),
+      connection_(connection),
+      source_(source),
+      output_(output),
+      post_(std::move(post)),
+      stats_(stats) {}
+
+RequestHandler::~RequestHandler() {
+  OnClosed();
+}
+
+void RequestHandler::OnMessage(const p::ClientMessage& message) {
+  if (closed_) return;
+  if (const auto* hello = std::get_if<p::Hello>(&message)) {
+    OnHello(*hello);
+    return;
+  }
+  if (!handshaken_) {
+    OnFatal(p::ErrorCode::kNotHandshaken, "the first message must be Hello");
+    return;
+  }
+  if (const auto* region = std::get_if<p::RegionRequest>(&message)) {
+    OnRegion(*region);
+  } else if (const auto* cancel = std::get_if<p::Cancel>(&message)) {
+    OnCancel(*cancel);
+  } else if (const auto* ping = std::get_if<p::Ping>(&message)) {
+    output_->Send(p::Pong{ping->nonce});
+  }
+}
+
+void RequestHandler::OnHello(const p::Hello& hello) {
+  if (handshaken_) {
+    SendError(0, p::ErrorCode::kAlreadyHandshaken, "Hello was already received", false);
+    return;
+  }
+  if (hello.protocol_version != p::kProtocolVersion) {
+    OnFatal(p::ErrorCode::kBadProtocolVersion,
+            "protocol version " + std::to_string(hello.protocol_version) +
+                " is not supported; this server speaks " + std::to_string(p::kProtocolVersion));
+    return;
+  }
+  handshaken_ = true;
+  spdlog::debug("connection {}: hello from '{}'", connection_, Printable(hello.client_name));
+  output_->Send(world_);
+}
+
+void RequestHandler::OnRegion(const p::RegionRequest& request) {
+  const uint32_t id = request.request_id;
+  if (draining_) {
+    SendError(id, p::ErrorCode::kShuttingDown, "the server is shutting down", false);
+    return;
+  }
+  if (id == 0 || requests_.count(id) != 0) {
+    SendError(id, p::ErrorCode::kDuplicateRequest,
+              id == 0 ? "request id 0 is reserved" : "request id is already open", false);
+    return;
+  }
+  if (requests_.size() >= config_.max_requests_in_flight) {
+    SendError(id, p::ErrorCode::kTooManyRequests,
+              "at most " + std::to_string(config_.max_requests_in_flight) +
+                  " requests may be open at once",
+              false);
+    return;
+  }
+  if (request.held.size() > config_.max_chunks_per_request) {
+    SendError(id, p::ErrorCode::kTooManyChunks,
+              "the held list has " + std::to_string(request.held.size()) +
+                  " entries; the limit is " + std::to_string(config_.max_chunks_per_request),
+              false);
+    return;
+  }
+  if (const std::string why = CheckRegion(request); !why.empty()) {
+    SendError(id, p::ErrorCode::kBadRegion, why, false);
+    return;
+  }
+  std::string why;
+  std::optional<std::vector<ChunkKey>> keys = ChunksOf(request, &why);
+  if (!keys) {
+    SendError(id, p::ErrorCode::kTooManyChunks, why, false);
+    return;
+  }
+  Request r;
+  r.serial = next_serial_++;
+  r.focus = request.focus ? *request.focus
+            : request.kind == p::RegionRequest::Kind::kBox
+                ? (request.box_min + request.box_max) * 0.5
+                : request.centre;
+  SortNearestFirst(&*keys, r.focus, world_.voxel_size, static_cast<int>(world_.chunk_size));
+  r.keys = std::move(*keys);
+  for (const p::HeldChunk& h : request.held) r.held[h.key] = h.hash;
+  r.cancelled = std::make_shared<std::atomic<bool>>(false);
+  spdlog::debug("connection {}: request {} for {} chunks ({} held)", connection_, id, r.keys.size(),
+                r.held.size());
+  requests_.emplace(id, std::move(r));
+  if (stats_) stats_->requests.fetch_add(1, std::memory_order_relaxed);
+  Pump();
+}
+
+std::string RequestHandler::CheckRegion(const p::RegionRequest& request) const {
+  const double margin = world_.voxel_size * world_.chunk_size;
+  const glm::dvec3 lo = world_.bounds_min - margin, hi = world_.bounds_max + margin;
+  const std::string where = "the world's bounds grown by one chunk";
+  if (request.focus) {
+    if (!Finite(*request.focus)) return "the focus is not finite";
+    if (!Inside(*request.focus, lo, hi)) return "the focus is outside " + where;
+  }
+  if (request.kind == p::RegionRequest::Kind::kBox) {
+    if (!Finite(request.box_min) || !Finite(request.box_max)) return "box corners not finite";
+    for (int a = 0; a < 3; ++a) {
+      if (request.box_min[a] > request.box_max[a]) return "box min > max on an axis";
+    }
+    if (!Inside(request.box_min, lo, hi) || !Inside(request.box_max, lo, hi)) {
+      return "the box is not inside " + where;
+    }
+    return "";
+  }
+  if (!Finite(request.centre)) return "sphere centre not finite";
+  if (!std::isfinite(request.radius) || !(request.radius > 0)) {
+    return "sphere radius must be finite and > 0";
+  }
+  if (!Inside(request.centre - request.radius, lo, hi) ||
+      !Inside(request.centre + request.radius, lo, hi)) {
+    return "the sphere is not inside " + where;
+  }
+  return "";
+}
+
+std::optional<std::vector<ChunkKey>> RequestHandler::ChunksOf(const p::RegionRequest& request,
+                                                              std::string* error) const {
+  const double vs = world_.voxel_size;
+  const int cs = static_cast<int>(world_.chunk_size);
+  const uint64_t limit = config_.max_chunks_per_request;
+  const bool box = request.kind == p::RegionRequest::Kind::kBox;
+  const glm::dvec3 lo = box ? request.box_min : request.centre - request.radius;
+  const glm::dvec3 hi = box ? request.box_max : request.centre + request.radius;
+  const uint64_t box_count = ChunkRangeOfBox(lo, hi, vs, cs).Count();
+  const std::string over = "; the limit is " + std::to_string(limit);
+  if (box && box_count > limit) {
+    *error = "the box meets " + std::to_string(box_count) + " chunks" + over;
+    return std::nullopt;
+  }
+  if (!box && box_count > kSphereBoxFactor * limit) {
+    *error = "the sphere's bounding box meets " + std::to_string(box_count) + " chunks" + over;
+    return std::nullopt;
+  }
+  std::vector<ChunkKey> keys =
+      box ? ChunksOfBox(lo, hi, vs, cs) : ChunksOfSphere(request.centre, request.radius, vs, cs);
+  if (keys.size() > limit) {
+    *error = "the sphere meets " + std::to_string(keys.size()) + " chunks" + over;
+    return std::nullopt;
+  }
+  return keys;
+}
+
+void RequestHandler::OnCancel(const p::Cancel& cancel) {
+  auto it = requests_.find(cancel.request_id);
+  if (it == requests_.end()) {
+    SendError(cancel.request_id, p::ErrorCode::kUnknownRequest, "no open request has this id",
+              false);
+    return;
+  }
+  Finish(it, /*cancelled=*/true);
+  source_->Sweep(connection_);
+  Pump();
+}
+
+void RequestHandler::OnChunk(uint32_t id, uint64_t serial, size_t index,
+                             std::shared_ptr<const CachedChunk> chunk) {
+  auto it = requests_.find(id);
+  if (it == requests_.end() || it->second.serial != serial) {
+    // An orphan: its request was cancelled or finished by shutdown.
+    assert(in_flight_ > 0);
+    --in_flight_;
+  } else if (!chunk) {
+    // Skipped although the request is live: the source stopped (server shutdown).
+    SendError(id, p::ErrorCode::kInternal, "chunk generation was abandoned", false);
+    --in_flight_;
+    Finish(it, /*cancelled=*/true);
+  } else {
+    it->second.ready.emplace(index, std::move(chunk));
+  }
+  if (!closed_) Pump();
+}
+
+void RequestHandler::Pump() {
+  for (auto it = requests_.begin(); it != requests_.end();) {
+    auto next = std::next(it);
+    Flush(it);
+    it = next;
+  }
+  // Submit round-robin over the requests, one chunk per request per pass, starting after
+  // the request that submitted last, until the connection's in-flight cap.
+  for (bool any = true; any;) {
+    any = false;
+    auto it = requests_.lower_bound(next_turn_);
+    for (size_t n = requests_.size(); n > 0 && CanSubmit(); --n, ++it) {
+      if (it == requests_.end()) it = requests_.begin();
+      Request& r = it->second;
+      if (r.submitted < r.keys.size()) {
+        Submit(it->first, &r);
+        any = true;
+      }
+    }
+  }
+  if (draining_ && in_flight_ == 0) {
+    while (!requests_.empty()) Finish(requests_.begin(), /*cancelled=*/true);
+    CloseOutput();
+  }
+}
+
+void RequestHandler::Flush(Requests::iterator it) {
+  Request& r = it->second;
+  for (auto ready = r.ready.find(r.finished); ready != r.ready.end();
+       ready = r.ready.find(r.finished)) {
+    const CachedChunk& c = *ready->second;
+    const ChunkKey& key = r.keys[r.finished];
+    const auto held = r.held.find(key);
+    if (held != r.held.end() && held->second == c.hash) {
+      ++r.skipped;
+      if (stats_) stats_->chunks_skipped.fetch_add(1, std::memory_order_relaxed);
+    } else {
+      if (Congested()) break;
+      output_->Send(p::ChunkData{it->first, key, c.hash, c.empty, c.bytes});
+      ++r.sent;
+      if (stats_) stats_->chunks_sent.fetch_add(1, std::memory_order_relaxed);
+    }
+    r.ready.erase(ready);
+    ++r.finished;
+    --in_flight_;
+  }
+  if (r.finished == r.keys.size()) Finish(it, /*cancelled=*/false);
+}
+
+void RequestHandler::Submit(uint32_t id, Request* r) {
+  const size_t index = r->submitted++;
+  ++in_flight_;
+  next_turn_ = id + 1;
+  ChunkJob job;
+  job.key = r->keys[index];
+  job.priority = SquaredDistanceToChunkCentre(job.key, r->focus, world_.voxel_size,
+                                              static_cast<int>(world_.chunk_size));
+  job.connection = connection_;
+  job.cancelled = r->cancelled;
+  job.done = [post = post_, this, id, serial = r->serial,
+              index](std::shared_ptr<const CachedChunk> chunk) {
+    post([this, id, serial, index, chunk = std::move(chunk)]() mutable {
+      OnChunk(id, serial, index, std::move(chunk));
+    });
+  };
+  source_->Submit(std::move(job));
+}
+
+void RequestHandler::Finish(Requests::iterator it, bool cancelled) {
+  Request& r = it->second;
+  assert(in_flight_ >= r.ready.size());
+  in_flight_ -= r.ready.size();
+  r.cancelled->store(true, std::memory_order_release);
+  output_->Send(p::RegionComplete{it->first, static_cast<uint32_t>(r.keys.size()), r.sent,
+                                  r.skipped, cancelled});
+  requests_.erase(it);
+}
+
+void RequestHandler::OnBadMessage(const std::string& why) {
+  if (closed_) return;
+  SendError(0, p::ErrorCode::kBadMessage, why, false);
+}
+
+void RequestHandler::OnFatal(p::ErrorCode code, const std::string& why) {
+  if (closed_) return;
+  SendError(0, code, why, true);
+  DropAll();
+  CloseOutput();
+}
+
+void RequestHandler::OnSendProgress() {
+  if (!closed_) Pump();
+}
+
+void RequestHandler::BeginShutdown() {
+  if (closed_ || draining_) return;
+  draining_ = true;
+  output_->Send(p::Goodbye{"the server is shutting down"});
+  Pump();
+}
+
+void RequestHandler::OnClosed() {
+  closed_ = true;
+  DropAll();
+}
+
+void RequestHandler::DropAll() {
+  for (auto& [id, r] : requests_) {
+    in_flight_ -= r.ready.size();
+    r.cancelled->store(true, std::memory_order_release);
+  }
+  const bool any = !requests_.empty();
+  requests_.clear();
+  if (any) source_->Sweep(connection_);
+}
+
+void RequestHandler::SendError(uint32_t request_id, p::ErrorCode code, const std::string& message,
+                               bool fatal) {
+  spdlog::debug("connection {}: error {} ({}){}", connection_, p::ErrorCodeName(code), message,
+                fatal ? ", closing" : "");
+  if (stats_) stats_->CountError(code);
+  output_->Send(p::Error{request_id, code, message, fatal});
+}
+
+bool RequestHandler::Congested() const {
+  return output_->QueuedBytes() >= config_.max_send_queue_bytes;
+}
+
+bool RequestHandler::CanSubmit() const {
+  return !draining_ && in_flight_ < config_.max_chunks_in_flight && !Congested();
+}
+
+void RequestHandler::CloseOutput() {
+  closed_ = true;
+  output_->Close();
+}
+
+}  // namespace cave

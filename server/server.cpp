@@ -1,0 +1,163 @@
+#include "server/server.h"
+
+#include <thread>
+#include <vector>
+
+#include <spdlog/spdlog.h>
+#include <asio/strand.hpp>
+
+#include "common/chunk/chunk_encoding.h"
+#include "common/chunk/chunk_generator.h"
+
+namespace cave {
+namespace {
+
+// How often the drain checks whether every session has finished, and how long aborted
+// sessions get to close their sockets before the I/O threads stop.
+constexpr auto kDrainPoll = std::chrono::milliseconds(20);
+constexpr auto kAbortGrace = std::chrono::milliseconds(50);
+// Pause before accepting again after an accept error (e.g. EMFILE): retrying at once
+// would spin.
+constexpr auto kAcceptRetry = std::chrono::milliseconds(100);
+
+}  // namespace
+
+protocol::WorldInfo WorldInfoOf(const World& world, const ServerConfig& config) {
+  const WorldSpec& spec = world.spec();
+  protocol::WorldInfo info;
+  info.generator_version = kGeneratorVersion;
+  info.seed = spec.seed;
+  info.voxel_size = spec.voxel_size;
+  info.chunk_size = static_cast<uint32_t>(spec.chunk_size);
+  info.bounds_min = world.bounds().lo;
+  info.bounds_max = world.bounds().hi;
+  info.spawn = world.spawn();
+  info.limits = LimitsOf(config);
+  info.world_name = spec.name;
+  return info;
+}
+
+Server::Server(const ServerConfig& config, const World& world)
+    : config_(config),
+      field_(world),
+      info_(WorldInfoOf(world, config)),
+      cache_(config.cache_mb << 20,
+             [this](const ChunkKey& key) {
+               const GeneratedChunk g = GenerateChunk(field_, key);
+               return CachedChunk{g.hash, g.mesh.empty(), EncodeChunk(g.mesh, kGeneratorVersion)};
+             }),
+      scheduler_(&cache_, static_cast<int>(WorkerThreads(config))),
+      registry_(config.max_connections, &stats_),
+      strand_(asio::make_strand(io_)),
+      acceptor_(strand_),
+      signals_(strand_, SIGINT, SIGTERM),
+      drain_timer_(strand_),
+      accept_timer_(strand_) {
+  context_.config = &config_;
+  context_.world = &info_;
+  context_.source = &scheduler_;
+  context_.stats = &stats_;
+  context_.registry = &registry_;
+}
+
+Server::~Server() {
+  scheduler_.Stop();
+}
+
+bool Server::Listen(std::string* error) {
+  std::error_code ec;
+  const asio::ip::address address = asio::ip::make_address(config_.host, ec);
+  if (ec) {
+    *error = "bad host '" + config_.host + "': " + ec.message();
+    return false;
+  }
+  const asio::ip::tcp::endpoint endpoint(address, static_cast<uint16_t>(config_.port));
+  const std::string where = config_.host + ":" + std::to_string(config_.port);
+  acceptor_.open(endpoint.protocol(), ec);
+  if (!ec) acceptor_.set_option(asio::socket_base::reuse_address(true), ec);
+  if (!ec) acceptor_.bind(endpoint, ec);
+  if (!ec) acceptor_.listen(asio::socket_base::max_listen_connections, ec);
+  if (ec) {
+    *error = "cannot listen on " + where + ": " + ec.message();
+    return false;
+  }
+  return true;
+}
+
+uint16_t Server::port() const {
+  std::error_code ec;
+  return acceptor_.local_endpoint(ec).port();
+}
+
+std::string Server::Run() {
+  signals_.async_wait([this](const std::error_code& ec, int signo) {
+    if (ec) return;
+    spdlog::info("signal {}: shutting down", signo);
+    BeginShutdown();
+  });
+  Accept();
+  spdlog::info("serving '{}' with {} workers, {} I/O threads, cache {} MiB", info_.world_name,
+               WorkerThreads(config_), config_.io_threads, config_.cache_mb);
+  std::vector<std::thread> threads;
+  for (uint32_t i = 1; i < config_.io_threads; ++i) threads.emplace_back([this] { io_.run(); });
+  io_.run();
+  for (std::thread& t : threads) t.join();
+  scheduler_.Stop();
+  spdlog::info("stopped");
+  return stats_.Json(cache_.counters());
+}
+
+void Server::Accept() {
+  acceptor_.async_accept(
+      asio::make_strand(io_), [this](const std::error_code& ec, asio::ip::tcp::socket socket) {
+        if (shutting_down_ || !acceptor_.is_open()) return;
+        if (ec) {
+          spdlog::warn("accept failed: {}", ec.message());
+          accept_timer_.expires_after(kAcceptRetry);
+          accept_timer_.async_wait([this](const std::error_code& wait_ec) {
+            if (!wait_ec) Accept();
+          });
+          return;
+        }
+        auto session = std::make_shared<Session>(std::move(socket), ++next_session_, context_);
+        session->Start(registry_.Admit(session));
+        Accept();
+      });
+}
+
+void Server::BeginShutdown() {
+  if (shutting_down_) return;
+  shutting_down_ = true;
+  std::error_code ignored;
+  acceptor_.close(ignored);
+  accept_timer_.cancel();
+  registry_.ShutdownAll();
+  // A second signal stops at once.
+  signals_.async_wait([this](const std::error_code& ec, int) {
+    if (!ec) io_.stop();
+  });
+  Drain(std::chrono::steady_clock::now() + std::chrono::milliseconds(config_.drain_timeout_ms));
+}
+
+void Server::Drain(std::chrono::steady_clock::time_point deadline) {
+  const size_t live = registry_.live();
+  if (live == 0) {
+    signals_.cancel();
+    io_.stop();
+    return;
+  }
+  if (std::chrono::steady_clock::now() >= deadline) {
+    spdlog::warn("drain timeout: closing {} sessions", live);
+    registry_.AbortAll();
+    signals_.cancel();
+    drain_timer_.expires_after(kAbortGrace);
+    drain_timer_.async_wait([this](const std::error_code&) { io_.stop(); });
+    return;
+  }
+  drain_timer_.expires_after(kDrainPoll);
+  drain_timer_.async_wait([this, deadline](const std::error_code& ec) {
+    if (!ec) Drain(deadline);
+  });
+}
+
+}  // namespace cave

@@ -1,0 +1,75 @@
+// cave-server's top level: the acceptor, the I/O threads, the generation pool, the
+// cache, and the graceful shutdown on SIGINT and SIGTERM.
+//
+// Shutdown: stop accepting; every session says Goodbye and finishes its chunks in
+// flight (RequestHandler); after drain_timeout_ms the remaining sessions are closed;
+// then the workers stop and Run returns the statistics.
+//
+// Thread safety: construct, Listen and Run from one thread; Run blocks.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include <asio/io_context.hpp>
+#include <asio/ip/tcp.hpp>
+#include <asio/signal_set.hpp>
+#include <asio/steady_timer.hpp>
+
+#include "common/protocol/messages.h"
+#include "common/world/world.h"
+#include "common/world/world_field.h"
+#include "server/chunk_cache.h"
+#include "server/scheduler.h"
+#include "server/server_config.h"
+#include "server/server_stats.h"
+#include "server/session.h"
+#include "server/session_registry.h"
+
+namespace cave {
+
+// What Hello is answered with: the world's identity, geometry and spawn, and the limits.
+protocol::WorldInfo WorldInfoOf(const World& world, const ServerConfig& config);
+
+class Server {
+ public:
+  // `world` must outlive the server. Starts the generation workers.
+  Server(const ServerConfig& config, const World& world);
+  ~Server();
+
+  // Binds config.host:config.port (SO_REUSEADDR) and listens. False with *error for an
+  // address that does not parse or cannot be bound.
+  bool Listen(std::string* error);
+  // The bound port (the real one when config.port is 0); valid after Listen.
+  uint16_t port() const;
+
+  // Serves until SIGINT or SIGTERM, shuts down gracefully, and returns the statistics
+  // as one line of JSON (ServerStats::Json).
+  std::string Run();
+
+ private:
+  void Accept();
+  void BeginShutdown();
+  void Drain(std::chrono::steady_clock::time_point deadline);
+
+  const ServerConfig config_;
+  const WorldField field_;
+  const protocol::WorldInfo info_;
+  ServerStats stats_;
+  ChunkCache cache_;
+  Scheduler scheduler_;
+  SessionRegistry registry_;  // outlives io_: sessions remove themselves on destruction
+  asio::io_context io_;
+  asio::any_io_executor strand_;  // acceptor, signals and drain timer
+  asio::ip::tcp::acceptor acceptor_;
+  asio::signal_set signals_;
+  asio::steady_timer drain_timer_;
+  asio::steady_timer accept_timer_;  // retry after a failed accept (e.g. out of descriptors)
+  SessionContext context_;
+  uint64_t next_session_ = 0;
+  bool shutting_down_ = false;
+};
+
+}  // namespace cave

@@ -1,0 +1,280 @@
+#include "server/session.h"
+
+#include <algorithm>
+#include <utility>
+#include <vector>
+
+#include <spdlog/spdlog.h>
+#include <asio/post.hpp>
+#include <asio/write.hpp>
+
+#include "proto/protocol_convert.h"
+#include "server/session_registry.h"
+
+namespace cave {
+namespace {
+
+namespace p = protocol;
+
+// A write batch: enough frames to fill a socket buffer in one system call, few enough
+// that write progress (the stall deadline) is measured in small steps.
+constexpr size_t kBatchFrames = 64;
+constexpr size_t kBatchBytes = 256 * 1024;
+
+std::string Ms(uint32_t ms) {
+  return std::to_string(ms) + " ms";
+}
+
+}  // namespace
+
+Session::Session(asio::ip::tcp::socket socket, uint64_t id, const SessionContext& context)
+    : socket_(std::move(socket)),
+      strand_(socket_.get_executor()),
+      timer_(strand_),
+      id_(id),
+      context_(context),
+      decoder_(context.config->max_frame_bytes) {
+  accepted_ = last_frame_ = last_write_ = Clock::now();
+}
+
+Session::~Session() {
+  handler_.reset();  // drops its work (RequestHandler::OnClosed)
+  context_.registry->Remove(id_);
+}
+
+void Session::Start(bool admitted) {
+  asio::post(strand_, [self = shared_from_this(), admitted] {
+    Poster post = [weak = self->weak_from_this(),
+                   strand = self->strand_](std::function<void()> fn) {
+      if (auto s = weak.lock()) {
+        asio::post(strand, [s = std::move(s), fn = std::move(fn)] {
+          if (!s->closed_) fn();
+        });
+      }
+    };
+    self->handler_ = std::make_unique<RequestHandler>(
+        *self->context_.config, *self->context_.world, self->id_, self->context_.source,
+        static_cast<HandlerOutput*>(self.get()), std::move(post), self->context_.stats);
+    std::error_code ignored;
+    self->socket_.set_option(asio::ip::tcp::no_delay(true), ignored);
+    self->ArmTimer(self->accepted_ +
+                   std::chrono::milliseconds(self->context_.config->handshake_timeout_ms));
+    self->Read();
+    if (!admitted) {
+      self->handler_->OnFatal(p::ErrorCode::kServerFull,
+                              "the server is at its limit of " +
+                                  std::to_string(self->context_.config->max_connections) +
+                                  " connections");
+    }
+  });
+}
+
+void Session::BeginShutdown() {
+  asio::post(strand_, [self = shared_from_this()] {
+    if (!self->closed_ && self->handler_) self->handler_->BeginShutdown();
+  });
+}
+
+void Session::Abort() {
+  asio::post(strand_, [self = shared_from_this()] { self->CloseSocket(); });
+}
+
+void Session::Send(p::ServerMessage message) {
+  if (closed_ || send_shut_) return;
+  std::string frame;
+  AppendFrame(SerializeServerMessage(message), &frame);
+  queued_bytes_ += frame.size();
+  queue_.push_back(std::move(frame));
+  if (!writing_) {
+    last_write_ = Clock::now();  // the stall deadline counts from here
+    Write();
+  }
+}
+
+void Session::Write() {
+  std::vector<asio::const_buffer> buffers;
+  size_t bytes = 0;
+  for (const std::string& frame : queue_) {
+    if (buffers.size() == kBatchFrames || (bytes > 0 && bytes + frame.size() > kBatchBytes)) break;
+    buffers.push_back(asio::buffer(frame));
+    bytes += frame.size();
+  }
+  writing_ = true;
+  asio::async_write(socket_, buffers,
+                    [self = shared_from_this(), frames = buffers.size()](
+                        const std::error_code& ec, size_t n) { self->OnWrite(ec, n, frames); });
+}
+
+void Session::OnWrite(const std::error_code& ec, size_t n, size_t frames) {
+  writing_ = false;
+  if (closed_) return;
+  if (ec) {
+    spdlog::debug("connection {}: write failed: {}", id_, ec.message());
+    CloseSocket();
+    return;
+  }
+  queue_.erase(queue_.begin(), queue_.begin() + static_cast<ptrdiff_t>(frames));
+  queued_bytes_ -= n;
+  context_.stats->bytes_sent.fetch_add(n, std::memory_order_relaxed);
+  last_write_ = Clock::now();
+  if (!queue_.empty()) {
+    Write();
+  } else if (closing_ && !send_shut_) {
+    std::error_code ignored;
+    socket_.shutdown(asio::ip::tcp::socket::shutdown_send, ignored);
+    send_shut_ = true;
+  }
+  if (!closing_) handler_->OnSendProgress();
+  // Reading resumes once the queue is below the cap (Read pauses above it).
+  if (!reading_ && !peer_eof_ && !closed_ &&
+      (closing_ || queued_bytes_ < context_.config->max_send_queue_bytes)) {
+    Read();
+  }
+  MaybeFinish();
+}
+
+void Session::Close() {
+  if (closing_ || closed_) return;
+  closing_ = true;
+  ArmTimer(Clock::now() + std::chrono::milliseconds(context_.config->close_timeout_ms));
+  if (!writing_ && queue_.empty()) {
+    std::error_code ignored;
+    socket_.shutdown(asio::ip::tcp::socket::shutdown_send, ignored);
+    send_shut_ = true;
+  }
+  if (!reading_ && !peer_eof_) Read();  // discard input until the client closes
+  MaybeFinish();
+}
+
+void Session::Read() {
+  reading_ = true;
+  socket_.async_read_some(
+      asio::buffer(read_buffer_),
+      [self = shared_from_this()](const std::error_code& ec, size_t n) { self->OnRead(ec, n); });
+}
+
+void Session::OnRead(const std::error_code& ec, size_t n) {
+  reading_ = false;
+  if (closed_) return;
+  if (ec == asio::error::eof) {
+    peer_eof_ = true;
+    if (!closing_ && decoder_.buffered() > 0) {
+      handler_->OnFatal(p::ErrorCode::kBadFrame, "the stream ended inside a frame");
+    }
+    MaybeFinish();
+    return;
+  }
+  if (ec) {
+    spdlog::debug("connection {}: read failed: {}", id_, ec.message());
+    CloseSocket();
+    return;
+  }
+  if (!closing_) {
+    decoder_.Feed(read_buffer_.data(), n);
+    Decode();
+  }
+  if (closed_) return;
+  if (closing_ || queued_bytes_ < context_.config->max_send_queue_bytes) Read();
+}
+
+void Session::Decode() {
+  const auto now = Clock::now();
+  bool extracted = false;
+  std::string payload;
+  while (!handler_->closed()) {
+    const FrameDecoder::Status status = decoder_.Next(&payload);
+    if (status == FrameDecoder::Status::kNeedMore) break;
+    if (status == FrameDecoder::Status::kFrame) {
+      extracted = true;
+      last_frame_ = now;
+      std::string error;
+      if (auto message = ParseClientMessage(payload, &error)) {
+        handler_->OnMessage(*message);
+      } else {
+        handler_->OnBadMessage(error);
+      }
+    } else if (status == FrameDecoder::Status::kTooLarge) {
+      handler_->OnFatal(p::ErrorCode::kFrameTooLarge,
+                        "a frame of " + std::to_string(decoder_.announced()) +
+                            " bytes; the limit is " +
+                            std::to_string(context_.config->max_frame_bytes));
+    } else if (status == FrameDecoder::Status::kBadLength) {
+      handler_->OnFatal(p::ErrorCode::kBadFrame, "malformed frame length prefix");
+    } else {
+      handler_->OnFatal(p::ErrorCode::kBadFrame, "zero-length frame");
+    }
+  }
+  if (decoder_.buffered() == 0) {
+    frame_start_.reset();
+  } else if (extracted || !frame_start_) {
+    frame_start_ = now;
+  }
+}
+
+void Session::ArmTimer(Clock::time_point when) {
+  armed_for_ = when;
+  timer_.expires_at(when);
+  timer_.async_wait([self = shared_from_this()](const std::error_code& ec) {
+    if (!ec) self->OnTimer();
+  });
+}
+
+void Session::OnTimer() {
+  const auto now = Clock::now();
+  // A wait that completed just before it was re-armed: the newer one is pending.
+  if (closed_ || now < armed_for_) return;
+  if (closing_) {
+    CloseSocket();
+    return;
+  }
+  const ServerConfig& c = *context_.config;
+  if (!handler_->handshaken()) {
+    handler_->OnFatal(p::ErrorCode::kTimeout, "no Hello within " + Ms(c.handshake_timeout_ms));
+    return;
+  }
+  const auto idle = std::chrono::milliseconds(c.idle_timeout_ms);
+  if (writing_ && now >= last_write_ + idle) {
+    spdlog::info("connection {}: no write progress for {}, closing", id_, Ms(c.idle_timeout_ms));
+    CloseSocket();
+    return;
+  }
+  // A partial frame counts only while we read: when reading is paused by backpressure,
+  // the client's frame is waiting on us.
+  if (frame_start_ && reading_ && now >= *frame_start_ + idle) {
+    handler_->OnFatal(p::ErrorCode::kTimeout,
+                      "a frame did not complete within " + Ms(c.idle_timeout_ms));
+    return;
+  }
+  const bool owed = handler_->busy() || !queue_.empty();
+  const auto quiet_since = std::max(last_frame_, last_write_);
+  if (!owed && !frame_start_ && !peer_eof_ && now >= quiet_since + idle) {
+    handler_->OnFatal(p::ErrorCode::kTimeout, "no frame for " + Ms(c.idle_timeout_ms));
+    return;
+  }
+  auto next = now + idle;
+  if (writing_) next = std::min(next, last_write_ + idle);
+  if (frame_start_) next = std::min(next, *frame_start_ + idle);
+  if (!owed && !frame_start_) next = std::min(next, quiet_since + idle);
+  ArmTimer(next);
+}
+
+void Session::MaybeFinish() {
+  if (closed_ || !handler_) return;
+  const bool flushed = queue_.empty() && !writing_;
+  if (closing_ ? (send_shut_ && peer_eof_) : (peer_eof_ && flushed && !handler_->busy())) {
+    CloseSocket();
+  }
+}
+
+void Session::CloseSocket() {
+  if (closed_) return;
+  closed_ = true;
+  std::error_code ignored;
+  socket_.close(ignored);
+  timer_.cancel();
+  if (handler_) handler_->OnClosed();
+  context_.registry->Remove(id_);
+  spdlog::debug("connection {}: closed", id_);
+}
+
+}  // namespace cave
