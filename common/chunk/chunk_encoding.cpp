@@ -35,6 +35,8 @@ class Reader {
 };
 
 constexpr char kMagic[4] = {'C', 'V', 'C', 'H'};
+// Magic, version, key (3), chunk size, vertex count, triangle count.
+constexpr size_t kHeaderBytes = 8 * 4;
 
 }  // namespace
 
@@ -69,7 +71,7 @@ std::optional<ChunkMesh> DecodeChunk(const std::string& bytes, uint32_t* generat
     *error = why;
     return std::nullopt;
   };
-  if (bytes.size() < 36 || std::memcmp(bytes.data(), kMagic, 4) != 0)
+  if (bytes.size() < kHeaderBytes || std::memcmp(bytes.data(), kMagic, 4) != 0)
     return fail("bad chunk magic");
   Reader r(bytes);
   uint32_t magic = 0, version = 0, kx = 0, ky = 0, kz = 0, size = 0, vertices = 0, triangles = 0;

@@ -218,3 +218,24 @@ TEST(ChunkGenerator, EncodingRoundTripsAndHashesTheBytes) {
 
 }  // namespace
 }  // namespace cave
+
+namespace cave {
+namespace {
+
+TEST(ChunkEncoding, EmptyChunksRoundTrip) {
+  ChunkMesh empty;
+  empty.key = {3, -4, 5};
+  empty.chunk_size = 32;
+  const std::string bytes = EncodeChunk(empty, kGeneratorVersion);
+  EXPECT_EQ(bytes.size(), 32u);
+  uint32_t version = 0;
+  std::string error;
+  const auto decoded = DecodeChunk(bytes, &version, &error);
+  ASSERT_TRUE(decoded) << error;
+  EXPECT_TRUE(decoded->empty());
+  EXPECT_EQ(decoded->key, empty.key);
+  EXPECT_FALSE(DecodeChunk(bytes.substr(0, 31), &version, &error));
+}
+
+}  // namespace
+}  // namespace cave
