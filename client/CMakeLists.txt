@@ -1,5 +1,10 @@
 find_package(nlohmann_json CONFIG REQUIRED)
-add_library(cave_client_lib STATIC cli_args.cpp generate_command.cpp info_command.cpp model_command.cpp)
-target_link_libraries(cave_client_lib PUBLIC cave_common cave_proto spdlog::spdlog nlohmann_json::nlohmann_json)
+add_library(cave_client_lib STATIC cli_args.cpp fetch_command.cpp generate_command.cpp
+  info_command.cpp model_command.cpp net/stream_client.cpp)
+target_link_libraries(cave_client_lib PUBLIC cave_common cave_proto spdlog::spdlog
+  nlohmann_json::nlohmann_json Threads::Threads)
+# Asio is used only inside net/*.cpp (its headers stay out of the library's interface).
+target_include_directories(cave_client_lib PRIVATE ${ASIO_INCLUDE_DIR})
+target_compile_definitions(cave_client_lib PRIVATE ASIO_STANDALONE ASIO_NO_DEPRECATED)
 add_executable(cave-client main.cpp)
 target_link_libraries(cave-client PRIVATE cave_client_lib)

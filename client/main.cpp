@@ -2,9 +2,11 @@
 //   model  generate one cave model offline (thesis chapters 3-5)
 //   info   summarise a world spec (built-in default or a file) as JSON
 //   generate  generate the chunks of the world meeting a box, weld and validate them
+//   fetch  stream a region from a cave-server, check every chunk, weld and validate it
 #include <cstdio>
 #include <string_view>
 
+#include "client/fetch_command.h"
 #include "client/generate_command.h"
 #include "client/info_command.h"
 #include "client/model_command.h"
@@ -19,6 +21,8 @@ void PrintUsage() {
       "  model      generate one cave model offline and write mesh, stats and picture\n"
       "  info       load a world spec (--world default|FILE) and print a JSON summary\n"
       "  generate   generate every chunk meeting a box, weld, validate, write mesh/stats/png\n"
+      "  fetch      stream a region from a cave-server (--server HOST:PORT), check, weld,\n"
+      "             validate, write mesh/stats/png\n"
       "\n"
       "cave-client COMMAND --help shows a command's flags.");
 }
@@ -42,6 +46,7 @@ int main(int argc, char** argv) {
   if (command == "model") return cave::RunModelCommand(argc, argv, 2);
   if (command == "info") return cave::RunInfoCommand(argc, argv, 2);
   if (command == "generate") return cave::RunGenerateCommand(argc, argv, 2);
+  if (command == "fetch") return cave::RunFetchCommand(argc, argv, 2);
   std::fprintf(stderr, "cave-client: unknown command '%s' (see cave-client --help)\n", argv[1]);
   return 2;
 }

@@ -1,0 +1,23 @@
+// `cave-client fetch`: stream a region of the world from a cave-server, check every
+// chunk, weld and validate the region and write it (issue "Streaming", item 3).
+//
+//   cave-client fetch --server HOST:PORT (--box X0 Y0 Z0 X1 Y1 Z1 | --sphere X Y Z R)
+//                     [--out FILE.ply] [--png FILE] [--stats FILE.json] [--timeout S]
+//
+// One connection, one Hello, one RegionRequest. Every Chunk is checked: its hash is
+// XXH3-64 of its mesh bytes, the bytes decode (DecodeChunk) to the announced key, chunk
+// size and generator version, and the set of chunks received is exactly the set the
+// region meets (common/chunk/region.h, the rule the server and `generate` share). The
+// chunks are welded in that set's order, so the mesh written is the one `cave-client
+// generate` writes for the same box.
+#pragma once
+
+namespace cave {
+
+// Returns 0 on success, 2 for bad arguments, 1 for any failure after that: no
+// connection, a server Error or Goodbye, a timeout (the server silent for --timeout
+// seconds), a chunk failing a check, a missing or extra chunk, a region that is not
+// seamless, or an output that could not be written.
+int RunFetchCommand(int argc, char** argv, int first);
+
+}  // namespace cave
