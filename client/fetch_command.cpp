@@ -471,9 +471,8 @@ int RunFetchCommand(int argc, char** argv, int first) {
     }
   }
   if (auto png = args.Value("png"); png && streamed) {
-    RenderOptions options;
-    options.camera = CutawayCamera(welded.mesh);
-    if (!WritePng(RenderMesh(welded.mesh, options), *png, &error)) {
+    const glm::dvec3 inside = request.focus.value_or(0.5 * (lo + hi));
+    if (!WritePng(RenderMesh(welded.mesh, RegionViewOptions(welded.mesh, inside)), *png, &error)) {
       std::fprintf(stderr, "cave-client fetch: %s\n", error.c_str());
       status = 1;
     }

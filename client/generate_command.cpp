@@ -183,9 +183,9 @@ int RunGenerateCommand(int argc, char** argv, int first) {
     }
   }
   if (auto png = args.Value("png")) {
-    RenderOptions options;
-    options.camera = CutawayCamera(welded.mesh);
-    if (!WritePng(RenderMesh(welded.mesh, options), *png, &error)) {
+    const glm::dvec3 centre(0.5 * (box[0] + box[3]), 0.5 * (box[1] + box[4]),
+                            0.5 * (box[2] + box[5]));
+    if (!WritePng(RenderMesh(welded.mesh, RegionViewOptions(welded.mesh, centre)), *png, &error)) {
       std::fprintf(stderr, "cave-client generate: %s\n", error.c_str());
       status = 1;
     }

@@ -951,4 +951,11 @@ Image RenderMesh(const Mesh& mesh, const RenderOptions& options) {
   return image;
 }
 
+RenderOptions RegionViewOptions(const Mesh& mesh, const glm::dvec3& inside) {
+  RenderOptions options;
+  options.camera = CaveInteriorCamera(mesh, inside);
+  options.cutaway = false;
+  return options;
+}
+
 }  // namespace cave

@@ -92,6 +92,12 @@ struct RenderOptions {
   int supersampling = 2;
 };
 
+// Options for a picture of a region of the chunked world (cave-client generate and
+// fetch): the region's mesh is open where the region cuts the caves, so a cut-away
+// block would hide most of it; the view is from inside instead, CaveInteriorCamera
+// around `inside` (the region's centre or focus, normally in a chamber's air).
+RenderOptions RegionViewOptions(const Mesh& mesh, const glm::dvec3& inside);
+
 // Renders `mesh` (which it does not keep). Triangles with out-of-range indices,
 // non-finite or coincident positions, or zero projected area are skipped; an empty
 // mesh, or a camera whose eye equals its target or whose up is parallel to the view
