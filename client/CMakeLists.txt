@@ -1,5 +1,5 @@
 find_package(nlohmann_json CONFIG REQUIRED)
-add_library(cave_client_lib STATIC cli_args.cpp fetch_command.cpp generate_command.cpp
+add_library(cave_client_lib STATIC cli_args.cpp fetch_command.cpp generate_command.cpp health_command.cpp
   info_command.cpp model_command.cpp net/stream_client.cpp)
 target_link_libraries(cave_client_lib PUBLIC cave_common cave_proto spdlog::spdlog
   nlohmann_json::nlohmann_json Threads::Threads)

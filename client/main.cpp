@@ -3,11 +3,13 @@
 //   info   summarise a world spec (built-in default or a file) as JSON
 //   generate  generate the chunks of the world meeting a box, weld and validate them
 //   fetch  stream a region from a cave-server, check every chunk, weld and validate it
+//   health  check that a cave-server answers (the probes' check)
 #include <cstdio>
 #include <string_view>
 
 #include "client/fetch_command.h"
 #include "client/generate_command.h"
+#include "client/health_command.h"
 #include "client/info_command.h"
 #include "client/model_command.h"
 
@@ -23,6 +25,7 @@ void PrintUsage() {
       "  generate   generate every chunk meeting a box, weld, validate, write mesh/stats/png\n"
       "  fetch      stream a region from a cave-server (--server HOST:PORT), check, weld,\n"
       "             validate, write mesh/stats/png\n"
+      "  health     is a cave-server up? Hello, WorldInfo, Ping, Pong within --timeout-ms\n"
       "\n"
       "cave-client COMMAND --help shows a command's flags.");
 }
@@ -47,6 +50,7 @@ int main(int argc, char** argv) {
   if (command == "info") return cave::RunInfoCommand(argc, argv, 2);
   if (command == "generate") return cave::RunGenerateCommand(argc, argv, 2);
   if (command == "fetch") return cave::RunFetchCommand(argc, argv, 2);
+  if (command == "health") return cave::RunHealthCommand(argc, argv, 2);
   std::fprintf(stderr, "cave-client: unknown command '%s' (see cave-client --help)\n", argv[1]);
   return 2;
 }

@@ -17,6 +17,7 @@ packages=(
   libxxhash-dev
   nlohmann-json3-dev
   python3
+  haproxy  # the balancer of scripts/cluster-local.sh and the cluster tests
 )
 
 missing=()

@@ -40,3 +40,6 @@ if(CAVE_CLIENT_TESTS)
   add_dependencies(cave_client_tests cave-client cave-server)
   gtest_discover_tests(cave_client_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration)
 endif()
+
+# The cluster on loopback: replicas behind HAProxy (scripts/cluster-local.sh).
+add_subdirectory(cluster)
