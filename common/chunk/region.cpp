@@ -34,7 +34,8 @@ uint64_t ChunkRange::Count() const {
   uint64_t count = 1;
   for (int a = 0; a < 3; ++a) {
     if (hi[a] < lo[a]) return 0;
-    const uint64_t n = static_cast<uint64_t>(hi[a] - lo[a]) + 1;  // <= 2^63 + 1: no overflow
+    // hi - lo can reach 2^63, past int64: subtract as unsigned (exact, since hi >= lo).
+    const uint64_t n = static_cast<uint64_t>(hi[a]) - static_cast<uint64_t>(lo[a]) + 1;
     if (count > std::numeric_limits<uint64_t>::max() / n) {
       return std::numeric_limits<uint64_t>::max();
     }
