@@ -1,0 +1,252 @@
+#include "client/replay_command.h"
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string>
+#include <variant>
+
+#include "client/chunk_check.h"
+#include "client/cli_args.h"
+#include "client/load_client.h"
+#include "client/move_pattern.h"
+#include "client/net/handshake.h"
+#include "client/net/stream_client.h"
+#include "client/replay_manifest.h"
+#include "client/view_region.h"
+#include "common/chunk/region.h"
+#include "common/noise/prng.h"
+
+namespace cave {
+namespace {
+
+namespace p = protocol;
+using std::chrono::milliseconds;
+
+// Per connection attempt and per message; a cold region takes seconds, not a minute.
+constexpr milliseconds kTimeout{60000};
+// Largest region a manifest request may name (the server's default limit).
+constexpr uint64_t kMaxRegionChunks = 4096;
+constexpr size_t kMaxRecordRequests = 10000;
+
+int Usage(const char* command, const std::string& message) {
+  std::fprintf(stderr, "cave-client %s: %s\n", command, message.c_str());
+  return 2;
+}
+
+int Fail(const char* command, const std::string& message) {
+  std::fprintf(stderr, "cave-client %s: %s\n", command, message.c_str());
+  return 1;
+}
+
+// The chunk set the server must send for `r`, or std::nullopt if it is too large.
+std::optional<std::vector<ChunkKey>> ChunksOf(const p::RegionRequest& r, const p::WorldInfo& w) {
+  const int cs = static_cast<int>(w.chunk_size);
+  const bool box = r.kind == p::RegionRequest::Kind::kBox;
+  const glm::dvec3 lo = box ? r.box_min : r.centre - r.radius;
+  const glm::dvec3 hi = box ? r.box_max : r.centre + r.radius;
+  if (ChunkRangeOfBox(lo, hi, w.voxel_size, cs).Count() > 8 * kMaxRegionChunks) return std::nullopt;
+  return box ? ChunksOfBox(lo, hi, w.voxel_size, cs)
+             : ChunksOfSphere(r.centre, r.radius, w.voxel_size, cs);
+}
+
+// Sends `request` and receives until its RegionComplete. The hashes of the chunks
+// received, or std::nullopt with *error (a check failed, a server Error, silence).
+std::optional<std::map<ChunkKey, uint64_t>> StreamRegion(StreamClient* client,
+                                                         const p::WorldInfo& world,
+                                                         const p::RegionRequest& request,
+                                                         std::string* error) {
+  const std::optional<std::vector<ChunkKey>> keys = ChunksOf(request, world);
+  if (!keys) {
+    *error = "the region is too large";
+    return std::nullopt;
+  }
+  const std::set<ChunkKey> expected(keys->begin(), keys->end());
+  if (!client->Send(request, kTimeout, error)) return std::nullopt;
+  std::map<ChunkKey, uint64_t> got;
+  // Bounded: each message is a chunk of the region (at most |keys|, then a failure),
+  // a Pong or the end; the count guards against a server looping on Pongs.
+  for (size_t messages = 0; messages <= expected.size() + 16; ++messages) {
+    const StreamClient::Received r = client->Receive(kTimeout);
+    if (r.status != StreamClient::Status::kOk) {
+      *error = "receiving: " + r.error;
+      return std::nullopt;
+    }
+    if (const auto* chunk = std::get_if<p::ChunkData>(&r.message)) {
+      if (chunk->request_id != request.request_id) {
+        *error = "chunk " + chunk->key.ToString() + " for another request";
+        return std::nullopt;
+      }
+      if (!expected.count(chunk->key)) {
+        *error = "chunk " + chunk->key.ToString() + " is not in the region";
+        return std::nullopt;
+      }
+      if (std::string why = CheckChunk(*chunk, world); !why.empty()) {
+        *error = why;
+        return std::nullopt;
+      }
+      if (!got.emplace(chunk->key, chunk->hash).second) {
+        *error = "chunk " + chunk->key.ToString() + " was sent twice";
+        return std::nullopt;
+      }
+    } else if (const auto* done = std::get_if<p::RegionComplete>(&r.message)) {
+      if (done->cancelled) {
+        *error = "the server cancelled the request";
+        return std::nullopt;
+      }
+      return got;
+    } else if (const auto* e = std::get_if<p::Error>(&r.message)) {
+      *error = std::string("server error ") + p::ErrorCodeName(e->code) + ": " + e->message;
+      return std::nullopt;
+    } else if (const auto* bye = std::get_if<p::Goodbye>(&r.message)) {
+      *error = "the server said goodbye: " + bye->reason;
+      return std::nullopt;
+    } else if (!std::holds_alternative<p::Pong>(r.message)) {
+      *error = "unexpected message from the server";
+      return std::nullopt;
+    }
+  }
+  *error = "more messages than the region has chunks";
+  return std::nullopt;
+}
+
+std::optional<p::WorldInfo> Open(StreamClient* client, const std::string& server,
+                                 const char* command, std::string* error) {
+  std::string host;
+  uint16_t port = 0;
+  if (!ParseHostPort(server, &host, &port, error)) return std::nullopt;
+  if (!client->Connect(host, port, kTimeout, error)) return std::nullopt;
+  return Handshake(client, std::string("cave-client ") + command, kTimeout, error);
+}
+
+}  // namespace
+
+int RunRecordCommand(int argc, char** argv, int first) {
+  const char* cmd = "record";
+  CliArgs args;
+  args.AddValue("server", "HOST:PORT of a cave-server (required)");
+  args.AddValue("manifest", "the manifest file to write (required)");
+  args.AddValue("pattern", "how the client moves: walk (default), random or hotspot");
+  args.AddValue("seed", "seed of the movement (1)");
+  args.AddValue("clients", "number of clients; only 1 is supported (1)");
+  args.AddValue("requests", "number of requests to record, 1..10000 (10)");
+  args.AddValue("radius", "radius in metres of the region around the client (24)");
+  args.AddSwitch("help", "show this help");
+  std::string error;
+  if (!args.Parse(argc, argv, first, &error)) return Usage(cmd, error + " (see --help)");
+  if (args.Has("help")) {
+    std::printf("usage: cave-client record --server HOST:PORT --manifest FILE [FLAGS]\n%s",
+                args.Help().c_str());
+    return 0;
+  }
+  const auto server = args.Value("server");
+  const auto path = args.Value("manifest");
+  if (!server || !path) return Usage(cmd, "--server HOST:PORT and --manifest FILE are required");
+  uint64_t seed = 1;
+  int clients = 1, requests = 10;
+  double radius = 24;
+  if (!args.GetUint64("seed", 1, &seed, &error) || !args.GetInt("clients", 1, &clients, &error) ||
+      !args.GetInt("requests", 10, &requests, &error) ||
+      !args.GetDouble("radius", 24, &radius, &error)) {
+    return Usage(cmd, error);
+  }
+  if (clients != 1) return Usage(cmd, "only --clients 1 is supported (one ordered sequence)");
+  if (requests < 1 || static_cast<size_t>(requests) > kMaxRecordRequests) {
+    return Usage(cmd, "--requests must be in 1..10000");
+  }
+  if (!(radius > 0 && radius <= 256)) return Usage(cmd, "--radius must be in (0, 256]");
+  const std::string pattern_name = args.Value("pattern").value_or("walk");
+  const std::optional<MovePatternKind> pattern = ParseMovePattern(pattern_name);
+  if (!pattern) return Usage(cmd, "--pattern must be walk, random or hotspot");
+
+  StreamClient client;
+  const std::optional<p::WorldInfo> world = Open(&client, *server, cmd, &error);
+  if (!world) return Fail(cmd, error);
+  ReplayManifest m;
+  m.world = *world;
+  m.world.limits = {};
+  m.pattern = pattern_name;
+  m.pattern_seed = seed;
+  m.radius = radius;
+  MovePattern mover(*pattern, HashCombine(seed, 0), world->spawn, world->bounds_min,
+                    world->bounds_max);
+  const double step_s = std::chrono::duration<double>(kLoadStepInterval).count();
+  size_t chunks = 0;
+  for (int i = 0; i < requests; ++i) {
+    const glm::dvec3 pos = i == 0 ? mover.position() : mover.Step(step_s);
+    ViewRegion view = MakeViewRegion(*world, pos, radius, static_cast<uint32_t>(i + 1));
+    std::optional<std::map<ChunkKey, uint64_t>> got =
+        StreamRegion(&client, *world, view.request, &error);
+    if (!got) return Fail(cmd, "request " + std::to_string(i + 1) + ": " + error);
+    if (got->size() != view.keys.size()) {
+      return Fail(cmd, "request " + std::to_string(i + 1) + ": " + std::to_string(got->size()) +
+                           " of " + std::to_string(view.keys.size()) + " chunks arrived");
+    }
+    chunks += got->size();
+    m.requests.push_back({view.request, std::move(*got)});
+  }
+  client.Close();
+  std::ofstream f(*path);
+  f << ManifestToJson(m);
+  if (!f) return Fail(cmd, "cannot write " + *path);
+  std::printf("record: %d requests, %zu chunks, world \"%s\" seed %llu generator %u -> %s\n",
+              requests, chunks, world->world_name.c_str(),
+              static_cast<unsigned long long>(world->seed), world->generator_version,
+              path->c_str());
+  return 0;
+}
+
+int RunReplayCommand(int argc, char** argv, int first) {
+  const char* cmd = "replay";
+  CliArgs args;
+  args.AddValue("server", "HOST:PORT of a cave-server or balancer (required)");
+  args.AddValue("manifest", "the manifest to replay (required)");
+  args.AddSwitch("help", "show this help");
+  std::string error;
+  if (!args.Parse(argc, argv, first, &error)) return Usage(cmd, error + " (see --help)");
+  if (args.Has("help")) {
+    std::printf("usage: cave-client replay --server HOST:PORT --manifest FILE\n%s",
+                args.Help().c_str());
+    return 0;
+  }
+  const auto server = args.Value("server");
+  const auto path = args.Value("manifest");
+  if (!server || !path) return Usage(cmd, "--server HOST:PORT and --manifest FILE are required");
+  std::ifstream in(*path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in) return Usage(cmd, "cannot read " + *path);
+  const std::optional<ReplayManifest> m = ManifestFromJson(text.str(), &error);
+  if (!m) return Usage(cmd, *path + ": " + error);
+
+  StreamClient client;
+  const std::optional<p::WorldInfo> world = Open(&client, *server, cmd, &error);
+  if (!world) return Fail(cmd, error);
+  if (std::string diff = CompareWorld(m->world, *world); !diff.empty()) {
+    return Fail(cmd, "another world: " + diff);
+  }
+  size_t chunks = 0;
+  for (size_t i = 0; i < m->requests.size(); ++i) {
+    const std::string where =
+        "request " + std::to_string(i + 1) + " of " + std::to_string(m->requests.size());
+    p::RegionRequest request = m->requests[i].region;
+    request.request_id = static_cast<uint32_t>(i + 1);
+    std::optional<std::map<ChunkKey, uint64_t>> got =
+        StreamRegion(&client, *world, request, &error);
+    if (!got) return Fail(cmd, where + ": " + error);
+    if (std::string diff = CompareChunks(m->requests[i].chunks, *got); !diff.empty()) {
+      return Fail(cmd, where + ": " + diff);
+    }
+    chunks += got->size();
+  }
+  client.Close();
+  std::printf("replay: %zu requests, %zu chunks, all identical to %s\n", m->requests.size(), chunks,
+              path->c_str());
+  return 0;
+}
+
+}  // namespace cave

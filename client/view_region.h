@@ -1,0 +1,33 @@
+// The region a simulated game client asks for around its position: a sphere of radius
+// R (metres) centred on it, with the focus at the centre so the nearest chunks come
+// first. The server refuses a region that leaves the world's bounds grown by one chunk
+// (server/request_handler.h), so the centre is clamped into the bounds and the radius
+// shrunk to fit inside the grown bounds (minus kViewRegionSlack, so rounding in
+// centre +- radius cannot step outside).
+//
+// Thread safety: pure functions.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "common/chunk/chunk_key.h"
+#include "common/protocol/messages.h"
+
+namespace cave {
+
+inline constexpr double kViewRegionSlack = 0.01;  // metres
+
+struct ViewRegion {
+  protocol::RegionRequest request;  // sphere, focus = centre, empty held list
+  std::vector<ChunkKey> keys;       // its chunk set (common/chunk/region.h), key order
+};
+
+// The view region of `position` in `world` with request id `id`. Preconditions
+// (asserted): radius > 0 and finite, world.voxel_size > 0, world.chunk_size > 0.
+ViewRegion MakeViewRegion(const protocol::WorldInfo& world, const glm::dvec3& position,
+                          double radius, uint32_t id);
+
+}  // namespace cave
