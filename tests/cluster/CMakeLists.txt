@@ -11,6 +11,7 @@ target_compile_definitions(cave_cluster_tests PRIVATE
   CAVE_CLIENT_BIN="$<TARGET_FILE:cave-client>"
   CAVE_SERVER_BIN="$<TARGET_FILE:cave-server>"
   CAVE_CLUSTER_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/cluster-local.sh"
+  CAVE_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/golden"
   CAVE_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 add_dependencies(cave_cluster_tests cave-client cave-server)
 # Each test starts its own cluster (a few seconds); 120 s bounds a stuck one.

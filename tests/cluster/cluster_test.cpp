@@ -409,3 +409,43 @@ TEST_F(ClusterTest, HealthThroughTheBalancerFailsWithNoReplicaLeft) {
 
 }  // namespace
 }  // namespace cave::test
+
+namespace cave::test {
+namespace {
+
+TEST_F(ClusterTest, ReplayAndALoadRunWithAKilledReplicaThroughTheBalancer) {
+  Cluster cluster;
+  std::string error;
+  ASSERT_TRUE(cluster.Start(3, &error)) << error << cluster.Transcript();
+  // The golden replay of the default world gives identical hashes through the balancer.
+  const ProgramResult replay =
+      RunProgram({CAVE_CLIENT_BIN, "replay", "--server", cluster.balancer(), "--manifest",
+                  std::string(CAVE_GOLDEN_DIR) + "/replay_walk_seed1.json"},
+                 milliseconds(60000), TestFile("replay.err"));
+  EXPECT_EQ(replay.exit_code, 0) << replay.out << replay.err;
+
+  // A load run through the balancer while one replica is killed: its clients reconnect
+  // with backoff and the run ends with no validation failure.
+  ChildProcess load;
+  const std::string json = TestFile("load.json");
+  ASSERT_TRUE(
+      load.Start({CAVE_CLIENT_BIN, "load", "--server", cluster.balancer(), "--clients", "12",
+                  "--duration", "6", "--pattern", "walk", "--seed", "3", "--json", json},
+                 TestFile("load.err"), &error))
+      << error;
+  std::this_thread::sleep_for(milliseconds(2000));
+  ::kill(cluster.replicas()[0].pid, SIGKILL);
+  load.ReadAll(milliseconds(40000));
+  const std::optional<int> code = load.Wait(milliseconds(40000));
+  ASSERT_TRUE(code.has_value()) << "the load run did not end";
+  EXPECT_EQ(*code, 0) << ReadFile(TestFile("load.err"));
+  const nlohmann::json report = nlohmann::json::parse(ReadFile(json), nullptr, false);
+  ASSERT_TRUE(report.is_object()) << ReadFile(TestFile("load.err"));
+  EXPECT_EQ(report.value("validation_failures", -1), 0);
+  EXPECT_EQ(report.value("connections_held", -1), 12);
+  EXPECT_GT(report.value("chunks", 0), 0);
+  EXPECT_TRUE(cluster.Stop().has_value());
+}
+
+}  // namespace
+}  // namespace cave::test
