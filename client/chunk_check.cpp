@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <optional>
+#include <utility>
 
 #include "common/chunk/chunk_encoding.h"
 
@@ -17,7 +18,7 @@ std::string Hex(uint64_t v) {
 }  // namespace
 
 std::string CheckChunk(const protocol::ChunkData& chunk, const protocol::WorldInfo& world,
-                       std::string* kind) {
+                       std::string* kind, ChunkMesh* decoded) {
   std::string tag, why;
   const std::string name = "chunk " + chunk.key.ToString();
   uint32_t version = 0;
@@ -36,6 +37,8 @@ std::string CheckChunk(const protocol::ChunkData& chunk, const protocol::WorldIn
           (mesh->empty() ? ", empty" : ", not empty") + " (announced: size " +
           std::to_string(world.chunk_size) + ", generator " +
           std::to_string(world.generator_version) + (chunk.empty ? ", empty)" : ", not empty)");
+  } else if (decoded != nullptr) {
+    *decoded = std::move(*mesh);
   }
   if (kind) *kind = tag;
   return why;

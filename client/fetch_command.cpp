@@ -15,7 +15,9 @@
 #include <glm/vector_relational.hpp>
 #include <nlohmann/json.hpp>
 
+#include "client/chunk_check.h"
 #include "client/cli_args.h"
+#include "client/net/handshake.h"
 #include "client/net/stream_client.h"
 #include "common/chunk/chunk_encoding.h"
 #include "common/chunk/chunk_weld.h"
@@ -103,34 +105,13 @@ class Fetch {
   // speaks another protocol version.
   bool Handshake() {
     std::string error;
-    if (!client_->Send(p::Hello{p::kProtocolVersion, "cave-client fetch"}, timeout_, &error)) {
+    std::optional<p::WorldInfo> info =
+        cave::Handshake(client_, "cave-client fetch", timeout_, &error);
+    if (!info) {
       Fail(error);
       return false;
     }
-    const StreamClient::Received r = client_->Receive(timeout_);
-    if (r.status != StreamClient::Status::kOk) {
-      Fail("no WorldInfo from the server: " + r.error);
-      return false;
-    }
-    if (const auto* e = std::get_if<p::Error>(&r.message)) {
-      Fail(ErrorText(*e));
-      return false;
-    }
-    const auto* info = std::get_if<p::WorldInfo>(&r.message);
-    if (!info) {
-      Fail("the server answered Hello with something other than WorldInfo");
-      return false;
-    }
     info_ = *info;
-    if (info_.protocol_version != p::kProtocolVersion) {
-      Fail("the server speaks protocol version " + std::to_string(info_.protocol_version) +
-           ", this client " + std::to_string(p::kProtocolVersion));
-      return false;
-    }
-    if (!(info_.voxel_size > 0) || info_.chunk_size == 0) {
-      Fail("the server's WorldInfo has no voxel or chunk size");
-      return false;
-    }
     return true;
   }
 
@@ -245,36 +226,17 @@ class Fetch {
     }
     ++received_;
     mesh_bytes_ += chunk.mesh.size();
-    if (HashBytes(chunk.mesh) != chunk.hash) {
-      ++hash_failures_;
-      Fail(name + ": hash " + HashHex(chunk.hash) + " does not match its bytes (" +
-           HashHex(HashBytes(chunk.mesh)) + ")");
-      return;
-    }
-    uint32_t version = 0;
-    std::string error;
-    std::optional<ChunkMesh> mesh = DecodeChunk(chunk.mesh, &version, &error);
-    if (!mesh) {
-      Fail(name + " does not decode: " + error);
-      return;
-    }
-    if (mesh->key != chunk.key || mesh->chunk_size != static_cast<int>(info_.chunk_size) ||
-        version != info_.generator_version) {
-      Fail(name + " decodes to chunk " + mesh->key.ToString() + ", size " +
-           std::to_string(mesh->chunk_size) + ", generator " + std::to_string(version) +
-           " (WorldInfo: size " + std::to_string(info_.chunk_size) + ", generator " +
-           std::to_string(info_.generator_version) + ")");
-      return;
-    }
-    if (chunk.empty != mesh->empty()) {
-      Fail(name + (chunk.empty ? " is marked empty but has triangles"
-                               : " is not marked empty but has no triangles"));
+    std::string kind;
+    ChunkMesh decoded;
+    if (std::string why = CheckChunk(chunk, info_, &kind, &decoded); !why.empty()) {
+      if (kind == "hash") ++hash_failures_;
+      Fail(why);
       return;
     }
     // Raw float buffers for comparison: float3 position + float3 normal per vertex,
     // three u32 indices per triangle.
-    float_bytes_ += mesh->positions.size() * 24 + mesh->triangles.size() * 12;
-    slot->second = Received{chunk, std::move(*mesh)};
+    float_bytes_ += decoded.positions.size() * 24 + decoded.triangles.size() * 12;
+    slot->second = Received{chunk, std::move(decoded)};
   }
 
   bool OnComplete(const p::RegionComplete& done) {
