@@ -1,6 +1,8 @@
 #include "server/session.h"
 
 #include <algorithm>
+#include <cassert>
+#include <functional>
 #include <utility>
 #include <vector>
 
@@ -47,9 +49,7 @@ void Session::Start(bool admitted) {
     Poster post = [weak = self->weak_from_this(),
                    strand = self->strand_](std::function<void()> fn) {
       if (auto s = weak.lock()) {
-        asio::post(strand, [s = std::move(s), fn = std::move(fn)] {
-          if (!s->closed_) fn();
-        });
+        asio::post(strand, [s = std::move(s), fn = std::move(fn)] { s->RunHandlerTask(fn); });
       }
     };
     self->handler_ = std::make_unique<RequestHandler>(
@@ -67,6 +67,14 @@ void Session::Start(bool admitted) {
                                   " connections");
     }
   });
+}
+
+void Session::RunHandlerTask(const std::function<void()>& fn) {
+  if (closed_) return;
+  fn();
+  // A chunk job that comes back may be the last thing the handler owed the client (an
+  // orphan of a cancelled request, after the client's FIN): the connection may be done.
+  MaybeFinish();
 }
 
 void Session::BeginShutdown() {
@@ -232,29 +240,40 @@ void Session::OnTimer() {
     handler_->OnFatal(p::ErrorCode::kTimeout, "no Hello within " + Ms(c.handshake_timeout_ms));
     return;
   }
+  // Each idle deadline applies only while its condition holds, and the same conditions
+  // choose the next wake-up: a deadline that does not apply must not be waited for, or
+  // the timer is re-armed in the past and spins (after the client's FIN the quiet
+  // deadline no longer applies; while reading is paused, neither does the frame one).
   const auto idle = std::chrono::milliseconds(c.idle_timeout_ms);
-  if (writing_ && now >= last_write_ + idle) {
+  const bool owed = handler_->busy() || !queue_.empty();
+  const auto quiet_since = std::max(last_frame_, last_write_);
+  const bool write_deadline = writing_;
+  // A partial frame counts only while we read: when reading is paused by backpressure,
+  // the client's frame is waiting on us.
+  const bool frame_deadline = frame_start_ && reading_;
+  const bool quiet_deadline = !owed && !frame_start_ && !peer_eof_;
+  if (write_deadline && now >= last_write_ + idle) {
     spdlog::info("connection {}: no write progress for {}, closing", id_, Ms(c.idle_timeout_ms));
     CloseSocket();
     return;
   }
-  // A partial frame counts only while we read: when reading is paused by backpressure,
-  // the client's frame is waiting on us.
-  if (frame_start_ && reading_ && now >= *frame_start_ + idle) {
+  if (frame_deadline && now >= *frame_start_ + idle) {
     handler_->OnFatal(p::ErrorCode::kTimeout,
                       "a frame did not complete within " + Ms(c.idle_timeout_ms));
     return;
   }
-  const bool owed = handler_->busy() || !queue_.empty();
-  const auto quiet_since = std::max(last_frame_, last_write_);
-  if (!owed && !frame_start_ && !peer_eof_ && now >= quiet_since + idle) {
+  if (quiet_deadline && now >= quiet_since + idle) {
     handler_->OnFatal(p::ErrorCode::kTimeout, "no frame for " + Ms(c.idle_timeout_ms));
     return;
   }
+  // With no deadline pending the timer still wakes once per idle timeout to look again:
+  // every deadline starts at least one idle timeout after the state that begins it, so
+  // none is missed.
   auto next = now + idle;
-  if (writing_) next = std::min(next, last_write_ + idle);
-  if (frame_start_) next = std::min(next, *frame_start_ + idle);
-  if (!owed && !frame_start_) next = std::min(next, quiet_since + idle);
+  if (write_deadline) next = std::min(next, last_write_ + idle);
+  if (frame_deadline) next = std::min(next, *frame_start_ + idle);
+  if (quiet_deadline) next = std::min(next, quiet_since + idle);
+  assert(next > now);
   ArmTimer(next);
 }
 

@@ -32,6 +32,7 @@
 #include <chrono>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -82,6 +83,9 @@ class Session : public std::enable_shared_from_this<Session>, private HandlerOut
   uint64_t QueuedBytes() const override { return queued_bytes_; }
   void Close() override;
 
+  // Runs a closure the handler posted (a chunk job's result) unless the socket is
+  // closed, then checks whether the connection is done.
+  void RunHandlerTask(const std::function<void()>& fn);
   void Read();
   void OnRead(const std::error_code& ec, size_t n);
   void Decode();
@@ -91,8 +95,9 @@ class Session : public std::enable_shared_from_this<Session>, private HandlerOut
   void OnTimer();
   // The socket is done: close it and tell the handler and the registry.
   void CloseSocket();
-  // After EOF from the client, or once a closing queue is flushed: finish if nothing
-  // is left to do.
+  // After EOF from the client, a write, or a handler task: close the socket if nothing
+  // is left to do (closing: flushed and the client closed; else the client closed, the
+  // queue is flushed and the handler owes nothing).
   void MaybeFinish();
 
   asio::ip::tcp::socket socket_;
