@@ -48,8 +48,7 @@ std::optional<p::ClientMessage> ParseClientMessage(std::string_view payload, std
         out.centre = FromPb(r.sphere().centre());
         out.radius = r.sphere().radius();
       } else {
-        *error = "RegionRequest without a box or a sphere";
-        return std::nullopt;
+        out.kind = p::RegionRequest::Kind::kNone;  // BAD_REGION, with the request's id
       }
       if (r.has_focus()) out.focus = FromPb(r.focus());
       out.held.reserve(static_cast<size_t>(r.held_size()));
@@ -81,7 +80,7 @@ std::string SerializeClientMessage(const p::ClientMessage& message) {
       if (r.kind == p::RegionRequest::Kind::kBox) {
         ToPb(r.box_min, out->mutable_box()->mutable_min());
         ToPb(r.box_max, out->mutable_box()->mutable_max());
-      } else {
+      } else if (r.kind == p::RegionRequest::Kind::kSphere) {
         ToPb(r.centre, out->mutable_sphere()->mutable_centre());
         out->mutable_sphere()->set_radius(r.radius);
       }
@@ -123,7 +122,7 @@ std::optional<p::ServerMessage> ParseServerMessage(std::string_view payload, std
       out.limits = {l.max_frame_bytes(),        l.max_chunks_per_request(),
                     l.max_requests_in_flight(), l.max_chunks_in_flight(),
                     l.max_send_queue_bytes(),   l.handshake_timeout_ms(),
-                    l.idle_timeout_ms()};
+                    l.idle_timeout_ms(),        l.max_connections()};
       out.world_name = w.world_name();
       return out;
     }
@@ -142,7 +141,8 @@ std::optional<p::ServerMessage> ParseServerMessage(std::string_view payload, std
     }
     case pb::ServerMessage::kError: {
       const pb::Error& e = m.error();
-      return p::Error{e.request_id(), static_cast<p::ErrorCode>(e.code()), e.message(), e.fatal()};
+      return p::Error{e.request_id(), static_cast<p::ErrorCode>(e.code()), e.message(), e.fatal(),
+                      static_cast<p::ErrorScope>(e.scope())};
     }
     case pb::ServerMessage::kPong:
       return p::Pong{m.pong().nonce()};
@@ -177,6 +177,7 @@ std::string SerializeServerMessage(const p::ServerMessage& message) {
       l->set_max_send_queue_bytes(w.limits.max_send_queue_bytes);
       l->set_handshake_timeout_ms(w.limits.handshake_timeout_ms);
       l->set_idle_timeout_ms(w.limits.idle_timeout_ms);
+      l->set_max_connections(w.limits.max_connections);
       out->set_world_name(w.world_name);
     }
     void operator()(const p::ChunkData& c) const {
@@ -202,6 +203,7 @@ std::string SerializeServerMessage(const p::ServerMessage& message) {
       out->set_code(static_cast<pb::ErrorCode>(e.code));
       out->set_message(e.message);
       out->set_fatal(e.fatal);
+      out->set_scope(static_cast<pb::ErrorScope>(e.scope));
     }
     void operator()(const p::Pong& pong) const { m->mutable_pong()->set_nonce(pong.nonce); }
     void operator()(const p::Goodbye& g) const { m->mutable_goodbye()->set_reason(g.reason); }

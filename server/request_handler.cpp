@@ -7,19 +7,12 @@
 #include <spdlog/spdlog.h>
 
 #include "common/chunk/region.h"
+#include "common/protocol/region_chunks.h"
 
 namespace cave {
 namespace {
 
 namespace p = protocol;
-
-bool Finite(const glm::dvec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
-
-bool Inside(const glm::dvec3& v, const glm::dvec3& lo, const glm::dvec3& hi) {
-  return v.x >= lo.x && v.y >= lo.y && v.z >= lo.z && v.x <= hi.x && v.y <= hi.y && v.z <= hi.z;
-}
 
 // Client text in logs: bounded and printable.
 std::string Printable(const std::string& s) {
@@ -75,6 +68,12 @@ void RequestHandler::OnHello(const p::Hello& hello) {
                 " is not supported; this server speaks " + std::to_string(p::kProtocolVersion));
     return;
   }
+  if (hello.client_name.size() > kMaxClientNameBytes) {
+    OnFatal(p::ErrorCode::kBadMessage,
+            "the client name has " + std::to_string(hello.client_name.size()) +
+                " bytes; the limit is " + std::to_string(kMaxClientNameBytes));
+    return;
+  }
   handshaken_ = true;
   spdlog::debug("connection {}: hello from '{}'", connection_, Printable(hello.client_name));
   output_->Send(world_);
@@ -98,31 +97,15 @@ void RequestHandler::OnRegion(const p::RegionRequest& request) {
               false);
     return;
   }
-  if (request.held.size() > config_.max_chunks_per_request) {
-    SendError(id, p::ErrorCode::kTooManyChunks,
-              "the held list has " + std::to_string(request.held.size()) +
-                  " entries; the limit is " + std::to_string(config_.max_chunks_per_request),
-              false);
-    return;
-  }
-  if (const std::string why = CheckRegion(request); !why.empty()) {
-    SendError(id, p::ErrorCode::kBadRegion, why, false);
-    return;
-  }
-  std::string why;
-  std::optional<std::vector<ChunkKey>> keys = ChunksOf(request, &why);
-  if (!keys) {
-    SendError(id, p::ErrorCode::kTooManyChunks, why, false);
+  protocol::RegionChunks chunks = ChunksOfRequest(request, world_, config_.max_chunks_per_request);
+  if (!chunks.ok()) {
+    SendError(id, chunks.error, chunks.message, false);
     return;
   }
   Request r;
   r.serial = next_serial_++;
-  r.focus = request.focus ? *request.focus
-            : request.kind == p::RegionRequest::Kind::kBox
-                ? (request.box_min + request.box_max) * 0.5
-                : request.centre;
-  SortNearestFirst(&*keys, r.focus, world_.voxel_size, static_cast<int>(world_.chunk_size));
-  r.keys = std::move(*keys);
+  r.focus = chunks.focus;
+  r.keys = std::move(chunks.keys);
   for (const p::HeldChunk& h : request.held) r.held[h.key] = h.hash;
   r.cancelled = std::make_shared<std::atomic<bool>>(false);
   spdlog::debug("connection {}: request {} for {} chunks ({} held)", connection_, id, r.keys.size(),
@@ -130,62 +113,6 @@ void RequestHandler::OnRegion(const p::RegionRequest& request) {
   requests_.emplace(id, std::move(r));
   if (stats_) stats_->requests.fetch_add(1, std::memory_order_relaxed);
   Pump();
-}
-
-std::string RequestHandler::CheckRegion(const p::RegionRequest& request) const {
-  const double margin = world_.voxel_size * world_.chunk_size;
-  const glm::dvec3 lo = world_.bounds_min - margin, hi = world_.bounds_max + margin;
-  const std::string where = "the world's bounds grown by one chunk";
-  if (request.focus) {
-    if (!Finite(*request.focus)) return "the focus is not finite";
-    if (!Inside(*request.focus, lo, hi)) return "the focus is outside " + where;
-  }
-  if (request.kind == p::RegionRequest::Kind::kBox) {
-    if (!Finite(request.box_min) || !Finite(request.box_max)) return "box corners not finite";
-    for (int a = 0; a < 3; ++a) {
-      if (request.box_min[a] > request.box_max[a]) return "box min > max on an axis";
-    }
-    if (!Inside(request.box_min, lo, hi) || !Inside(request.box_max, lo, hi)) {
-      return "the box is not inside " + where;
-    }
-    return "";
-  }
-  if (!Finite(request.centre)) return "sphere centre not finite";
-  if (!std::isfinite(request.radius) || !(request.radius > 0)) {
-    return "sphere radius must be finite and > 0";
-  }
-  if (!Inside(request.centre - request.radius, lo, hi) ||
-      !Inside(request.centre + request.radius, lo, hi)) {
-    return "the sphere is not inside " + where;
-  }
-  return "";
-}
-
-std::optional<std::vector<ChunkKey>> RequestHandler::ChunksOf(const p::RegionRequest& request,
-                                                              std::string* error) const {
-  const double vs = world_.voxel_size;
-  const int cs = static_cast<int>(world_.chunk_size);
-  const uint64_t limit = config_.max_chunks_per_request;
-  const bool box = request.kind == p::RegionRequest::Kind::kBox;
-  const glm::dvec3 lo = box ? request.box_min : request.centre - request.radius;
-  const glm::dvec3 hi = box ? request.box_max : request.centre + request.radius;
-  const uint64_t box_count = ChunkRangeOfBox(lo, hi, vs, cs).Count();
-  const std::string over = "; the limit is " + std::to_string(limit);
-  if (box && box_count > limit) {
-    *error = "the box meets " + std::to_string(box_count) + " chunks" + over;
-    return std::nullopt;
-  }
-  if (!box && box_count > kSphereBoxFactor * limit) {
-    *error = "the sphere's bounding box meets " + std::to_string(box_count) + " chunks" + over;
-    return std::nullopt;
-  }
-  std::vector<ChunkKey> keys =
-      box ? ChunksOfBox(lo, hi, vs, cs) : ChunksOfSphere(request.centre, request.radius, vs, cs);
-  if (keys.size() > limit) {
-    *error = "the sphere meets " + std::to_string(keys.size()) + " chunks" + over;
-    return std::nullopt;
-  }
-  return keys;
 }
 
 void RequestHandler::OnCancel(const p::Cancel& cancel) {
@@ -208,10 +135,11 @@ void RequestHandler::OnChunk(uint32_t id, uint64_t serial, size_t index,
     assert(in_flight_ > 0);
     --in_flight_;
   } else if (!chunk) {
-    // Skipped although the request is live: the source stopped (server shutdown).
+    // Skipped although the request is live: the source stopped (server shutdown). The
+    // error ends the request: no RegionComplete follows it.
     SendError(id, p::ErrorCode::kInternal, "chunk generation was abandoned", false);
     --in_flight_;
-    Finish(it, /*cancelled=*/true);
+    Drop(it);
   } else {
     it->second.ready.emplace(index, std::move(chunk));
   }
@@ -287,17 +215,26 @@ void RequestHandler::Submit(uint32_t id, Request* r) {
 }
 
 void RequestHandler::Finish(Requests::iterator it, bool cancelled) {
+  const Request& r = it->second;
+  output_->Send(p::RegionComplete{it->first, static_cast<uint32_t>(r.keys.size()), r.sent,
+                                  r.skipped, cancelled});
+  Drop(it);
+}
+
+void RequestHandler::Drop(Requests::iterator it) {
   Request& r = it->second;
   assert(in_flight_ >= r.ready.size());
   in_flight_ -= r.ready.size();
   r.cancelled->store(true, std::memory_order_release);
-  output_->Send(p::RegionComplete{it->first, static_cast<uint32_t>(r.keys.size()), r.sent,
-                                  r.skipped, cancelled});
   requests_.erase(it);
 }
 
 void RequestHandler::OnBadMessage(const std::string& why) {
   if (closed_) return;
+  if (!handshaken_) {
+    OnFatal(p::ErrorCode::kBadMessage, why + "; the first message must be a valid Hello");
+    return;
+  }
   SendError(0, p::ErrorCode::kBadMessage, why, false);
 }
 
@@ -339,7 +276,7 @@ void RequestHandler::SendError(uint32_t request_id, p::ErrorCode code, const std
   spdlog::debug("connection {}: error {} ({}){}", connection_, p::ErrorCodeName(code), message,
                 fatal ? ", closing" : "");
   if (stats_) stats_->CountError(code);
-  output_->Send(p::Error{request_id, code, message, fatal});
+  output_->Send(p::Error{request_id, code, message, fatal, p::ScopeOf(code, fatal)});
 }
 
 bool RequestHandler::Congested() const {

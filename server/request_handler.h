@@ -7,13 +7,16 @@
 //  - Hello first: anything else before it is NOT_HANDSHAKEN (fatal); a protocol version
 //    other than 1 is PROTOCOL_VERSION (fatal); a second Hello is ALREADY_HANDSHAKEN.
 //    The answer to Hello is WorldInfo.
+//  - Hello's client name is at most kMaxClientNameBytes (BAD_MESSAGE, fatal); before
+//    the handshake an unparsable frame is BAD_MESSAGE and fatal too.
 //  - RegionRequest: the id must be > 0 and not open (DUPLICATE_REQUEST); at most
-//    max_requests_in_flight open (TOO_MANY_REQUESTS); coordinates finite, the region and
-//    focus inside the world bounds grown by one chunk, box min <= max per axis, sphere
-//    radius > 0 (BAD_REGION); at most max_chunks_per_request chunks and held entries
-//    (TOO_MANY_CHUNKS; a sphere whose bounding box covers more than
-//    kSphereBoxFactor times that is refused unenumerated). Errors about a request carry
-//    its id and are not fatal.
+//    max_requests_in_flight open (TOO_MANY_REQUESTS); the region, focus, held list and
+//    chunk count as common/protocol/region_chunks.h decides (BAD_REGION,
+//    TOO_MANY_CHUNKS; regions past the world's edge are clipped).
+//  - Every Error carries its scope (protocol::ScopeOf): a request-scoped error ends that
+//    request (or refuses it) and no RegionComplete follows; DUPLICATE_REQUEST,
+//    UNKNOWN_REQUEST, ALREADY_HANDSHAKEN and BAD_MESSAGE after the handshake reject one
+//    message and leave open requests alone.
 //  - An accepted request's chunks (common/chunk/region.h) are sent strictly nearest-first
 //    to the focus (default: the region's centre), then RegionComplete. A chunk the
 //    client holds with the current hash is not sent but counted in chunks_skipped (its
@@ -72,11 +75,8 @@ using Poster = std::function<void(std::function<void()>)>;
 
 class RequestHandler {
  public:
-  // Sphere requests whose bounding box covers more than this many times
-  // max_chunks_per_request chunks are refused without enumerating them: a sphere fills
-  // about pi / 6 of its box, so such a sphere is far over the limit anyway, and the
-  // factor bounds the work of checking a request.
-  static constexpr uint64_t kSphereBoxFactor = 8;
+  // Hello.client_name is for logs: protocol.proto allows 64 bytes.
+  static constexpr size_t kMaxClientNameBytes = 64;
 
   // `world` is sent as the answer to Hello (its limits should be LimitsOf(config)).
   // `source`, `output` and `stats` (may be null) must outlive the handler.
@@ -124,11 +124,6 @@ class RequestHandler {
   void OnHello(const protocol::Hello& hello);
   void OnRegion(const protocol::RegionRequest& request);
   void OnCancel(const protocol::Cancel& cancel);
-  // Empty if the region is acceptable, else the BAD_REGION message.
-  std::string CheckRegion(const protocol::RegionRequest& request) const;
-  // The request's chunks, or std::nullopt with *error (TOO_MANY_CHUNKS).
-  std::optional<std::vector<ChunkKey>> ChunksOf(const protocol::RegionRequest& request,
-                                                std::string* error) const;
   void OnChunk(uint32_t id, uint64_t serial, size_t index,
                std::shared_ptr<const CachedChunk> chunk);
   // Sends ready chunks in order, completes finished requests, submits more work.
@@ -138,6 +133,8 @@ class RequestHandler {
   void Submit(uint32_t id, Request* request);
   // Sends RegionComplete and forgets the request; its outstanding jobs become orphans.
   void Finish(Requests::iterator it, bool cancelled);
+  // Forgets the request without a word; its outstanding jobs become orphans.
+  void Drop(Requests::iterator it);
   void DropAll();
   void SendError(uint32_t request_id, protocol::ErrorCode code, const std::string& message,
                  bool fatal);

@@ -145,6 +145,7 @@ protocol::ServerLimits LimitsOf(const ServerConfig& config) {
   l.max_send_queue_bytes = config.max_send_queue_bytes;
   l.handshake_timeout_ms = config.handshake_timeout_ms;
   l.idle_timeout_ms = config.idle_timeout_ms;
+  l.max_connections = config.max_connections;
   return l;
 }
 

@@ -3,11 +3,16 @@
 // Layout (all little endian):
 //   "CVCH"  magic, u32 generator version, i32 key x, y, z, u32 chunk size,
 //   u32 vertex count V, u32 triangle count T,
-//   V x (i32 x, i32 y, i32 z)   fixed-point positions (chunk_mesh.h)
-//   V x u32                     octahedral normals
-//   V x u8                      copy ids
-//   V x u8                      border masks
-//   T x (u32, u32, u32)         indices
+//   V x (i32 x, i32 y, i32 z)   fixed-point positions: 1/kPositionScale = 1/1024 voxel,
+//                               relative to the chunk's origin (key * chunk size voxels)
+//   V x u32                     octahedral normals: x in the low 16 bits, y in the high,
+//                               each an int16 snorm (value / 32767; chunk_mesh.h)
+//   V x u8                      copy ids (vertices sharing a lattice point)
+//   V x u8                      border masks: bit 2a = on the chunk's low face of axis a
+//                               (x 0, y 1, z 2), bit 2a + 1 = on its high face
+//   T x (u32, u32, u32)         indices, counter-clockwise seen from the air
+// Welding: two chunks' vertices are one vertex exactly when their world fixed-point
+// positions and copy ids are equal (chunk_weld.h); protocol.proto says the same.
 // The hash is XXH3-64 of these bytes: equal chunks have equal hashes on every machine,
 // and a changed world or generator changes them. Vertices are in canonical (lattice
 // key) order and triangles in face order, so the encoding is a function of the chunk.

@@ -56,9 +56,21 @@ ChunkRange ChunkRangeOfBox(const glm::dvec3& min, const glm::dvec3& max, double 
   return r;
 }
 
+ChunkRange Intersect(const ChunkRange& a, const ChunkRange& b) {
+  ChunkRange r;
+  for (int i = 0; i < 3; ++i) {
+    r.lo[i] = std::max(a.lo[i], b.lo[i]);
+    r.hi[i] = std::min(a.hi[i], b.hi[i]);
+  }
+  return r;
+}
+
 std::vector<ChunkKey> ChunksOfBox(const glm::dvec3& min, const glm::dvec3& max, double voxel_size,
                                   int chunk_size) {
-  const ChunkRange r = ChunkRangeOfBox(min, max, voxel_size, chunk_size);
+  return ChunksOfRange(ChunkRangeOfBox(min, max, voxel_size, chunk_size));
+}
+
+std::vector<ChunkKey> ChunksOfRange(const ChunkRange& r) {
   assert(InInt32(r));
   std::vector<ChunkKey> keys;
   keys.reserve(r.Count());
@@ -70,9 +82,10 @@ std::vector<ChunkKey> ChunksOfBox(const glm::dvec3& min, const glm::dvec3& max, 
 }
 
 std::vector<ChunkKey> ChunksOfSphere(const glm::dvec3& centre, double radius, double voxel_size,
-                                     int chunk_size) {
+                                     int chunk_size, const ChunkRange* clip) {
   assert(std::isfinite(radius) && radius >= 0);
-  const ChunkRange r = ChunkRangeOfBox(centre - radius, centre + radius, voxel_size, chunk_size);
+  ChunkRange r = ChunkRangeOfBox(centre - radius, centre + radius, voxel_size, chunk_size);
+  if (clip) r = Intersect(r, *clip);
   assert(InInt32(r));
   const double side = voxel_size * chunk_size;
   const double r2 = radius * radius;

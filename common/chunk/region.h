@@ -31,6 +31,9 @@ struct ChunkRange {
   uint64_t Count() const;
 };
 
+// The chunks in both ranges (empty if they do not meet).
+ChunkRange Intersect(const ChunkRange& a, const ChunkRange& b);
+
 // The chunk range of the box [min, max] in metres. Preconditions (asserted): finite
 // coordinates, voxel_size > 0, chunk_size > 0. An inverted axis gives an empty range.
 ChunkRange ChunkRangeOfBox(const glm::dvec3& min, const glm::dvec3& max, double voxel_size,
@@ -43,12 +46,16 @@ ChunkRange ChunkRangeOfBox(const glm::dvec3& min, const glm::dvec3& max, double 
 std::vector<ChunkKey> ChunksOfBox(const glm::dvec3& min, const glm::dvec3& max, double voxel_size,
                                   int chunk_size);
 
-// Every chunk whose AABB is within `radius` of `centre`, in ascending key order.
-// Preconditions (asserted): finite centre, radius >= 0 and finite, the range of the
-// bounding box [centre - radius, centre + radius] within int32. The work is that box's
-// chunk count: bound it first with ChunkRangeOfBox.
+// Every chunk of `range`, in ascending key order. Precondition (asserted): the range lies
+// within int32; the caller bounds its Count() first.
+std::vector<ChunkKey> ChunksOfRange(const ChunkRange& range);
+
+// Every chunk whose AABB is within `radius` of `centre`, in ascending key order; with
+// `clip`, only those inside it. Preconditions (asserted): finite centre, radius >= 0
+// and finite, the range of the bounding box [centre - radius, centre + radius] (clipped)
+// within int32. The work is that range's chunk count: bound it first.
 std::vector<ChunkKey> ChunksOfSphere(const glm::dvec3& centre, double radius, double voxel_size,
-                                     int chunk_size);
+                                     int chunk_size, const ChunkRange* clip = nullptr);
 
 // Squared distance (metres^2) from `point` to the centre of chunk `key`.
 double SquaredDistanceToChunkCentre(const ChunkKey& key, const glm::dvec3& point, double voxel_size,

@@ -40,4 +40,17 @@ const char* ErrorCodeName(ErrorCode code) {
   return "unknown";
 }
 
+ErrorScope ScopeOf(ErrorCode code, bool fatal) {
+  if (fatal) return ErrorScope::kConnection;
+  switch (code) {
+    case ErrorCode::kDuplicateRequest:
+    case ErrorCode::kUnknownRequest:
+    case ErrorCode::kAlreadyHandshaken:
+    case ErrorCode::kBadMessage:
+      return ErrorScope::kMessage;
+    default:
+      return ErrorScope::kRequest;
+  }
+}
+
 }  // namespace cave::protocol

@@ -31,6 +31,7 @@ struct ServerLimits {
   uint64_t max_send_queue_bytes = 0;
   uint32_t handshake_timeout_ms = 0;
   uint32_t idle_timeout_ms = 0;
+  uint32_t max_connections = 0;
 };
 
 struct WorldInfo {
@@ -50,7 +51,8 @@ struct HeldChunk {
 };
 
 struct RegionRequest {
-  enum class Kind { kBox, kSphere };
+  // kNone: the message named neither (answered with BAD_REGION).
+  enum class Kind { kBox, kSphere, kNone };
   uint32_t request_id = 0;
   Kind kind = Kind::kBox;
   glm::dvec3 box_min{0.0}, box_max{0.0};  // kBox, metres
@@ -108,11 +110,24 @@ enum class ErrorCode : uint32_t {
 
 const char* ErrorCodeName(ErrorCode code);
 
+// What an Error is about; values as in protocol.proto's ErrorScope.
+enum class ErrorScope : uint32_t {
+  kUnspecified = 0,
+  kConnection = 1,  // the connection: fatal errors, request_id 0
+  kRequest = 2,     // request_id's request is over (or was never opened); no RegionComplete
+  kMessage = 3,     // one message was ignored; any open request named by request_id goes on
+};
+
+// The scope the server gives an error of `code`: kConnection if `fatal`; kMessage for
+// DUPLICATE_REQUEST, UNKNOWN_REQUEST, ALREADY_HANDSHAKEN and BAD_MESSAGE; else kRequest.
+ErrorScope ScopeOf(ErrorCode code, bool fatal);
+
 struct Error {
   uint32_t request_id = 0;
   ErrorCode code = ErrorCode::kUnspecified;
   std::string message;
   bool fatal = false;
+  ErrorScope scope = ErrorScope::kUnspecified;
 };
 
 struct Pong {

@@ -96,6 +96,7 @@ class BadInputTest : public ::testing::Test {
     EXPECT_EQ(e->code, code) << Describe(r);
     EXPECT_EQ(e->request_id, request_id) << Describe(r);
     EXPECT_FALSE(e->message.empty());
+    EXPECT_EQ(e->scope, p::ScopeOf(code, e->fatal)) << Describe(r);
     if (fatal != Fatal::kEither) {
       EXPECT_EQ(e->fatal, fatal == Fatal::kYes) << Describe(r);
     }
@@ -229,9 +230,45 @@ TEST_F(BadInputTest, UnknownMessageKind) {
 TEST_F(BadInputTest, RegionRequestWithoutARegion) {
   StreamClient c;
   Open(&c, true);
-  // ClientMessage{region: RegionRequest{request_id: 1}}, neither box nor sphere.
+  // ClientMessage{region: RegionRequest{request_id: 1}}, neither box nor sphere: the
+  // request is refused by its id, not the message as unreadable.
   Send(&c, Frame(std::string("\x12\x02\x08\x01", 4)));
-  ExpectError(&c, Code::kBadMessage, Fatal::kEither);
+  ExpectError(&c, Code::kBadRegion, Fatal::kNo, 1);
+}
+
+TEST_F(BadInputTest, OverlongClientNameIsFatal) {
+  StreamClient c;
+  Open(&c, false);
+  std::string error;
+  ASSERT_TRUE(c.Send(p::Hello{p::kProtocolVersion, std::string(65, 'n')}, kMessageTimeout, &error));
+  ExpectError(&c, Code::kBadMessage, Fatal::kYes);
+}
+
+TEST_F(BadInputTest, HelloWithInvalidUtf8IsFatal) {
+  StreamClient c;
+  Open(&c, false);
+  // ClientMessage{hello: Hello{protocol_version: 1, client_name: "\xff\xfe"}}: proto3
+  // strings must be UTF-8, so it does not parse, and before the handshake that ends it.
+  Send(&c, Frame(std::string("\x0a\x06\x08\x01\x12\x02\xff\xfe", 8)));
+  ExpectError(&c, Code::kBadMessage, Fatal::kYes);
+}
+
+TEST_F(BadInputTest, RegionsPastTheWorldsEdgeAreClippedNotRefused) {
+  // A sphere around a point just inside the world's corner: most of it is outside.
+  StreamClient c;
+  Open(&c, true);
+  std::string error;
+  ASSERT_TRUE(c.Send(Sphere(3, info_.bounds_max - 1.0, 30), kMessageTimeout, &error)) << error;
+  for (;;) {
+    const StreamClient::Received r = c.Receive(kMessageTimeout);
+    ASSERT_EQ(r.status, StreamClient::Status::kOk) << Describe(r);
+    if (std::holds_alternative<p::ChunkData>(r.message)) continue;
+    const auto* done = std::get_if<p::RegionComplete>(&r.message);
+    ASSERT_TRUE(done) << Describe(r);
+    EXPECT_GT(done->chunks_total, 0u);
+    EXPECT_EQ(done->chunks_sent, done->chunks_total);
+    break;
+  }
 }
 
 TEST_F(BadInputTest, NaNCoordinates) {

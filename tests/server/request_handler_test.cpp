@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include <set>
+
 #include <gtest/gtest.h>
 
 #include "common/chunk/region.h"
@@ -89,6 +91,10 @@ class RequestHandlerTest : public ::testing::Test {
     EXPECT_EQ(e.code, code) << e.message;
     EXPECT_EQ(e.request_id, r.request_id);
     EXPECT_FALSE(e.fatal);
+    // A duplicate id rejects the message (the open request goes on); the others refuse
+    // the request itself.
+    EXPECT_EQ(e.scope, code == ErrorCode::kDuplicateRequest ? p::ErrorScope::kMessage
+                                                            : p::ErrorScope::kRequest);
     EXPECT_FALSE(out_.closed);
     EXPECT_TRUE(source_.jobs.empty());
   }
@@ -153,11 +159,42 @@ TEST_F(RequestHandlerTest, PingIsAnsweredWithTheNonce) {
   EXPECT_EQ(pongs[0].nonce, 0xfeedull);
 }
 
-TEST_F(RequestHandlerTest, BadMessageIsAnsweredAndNotFatal) {
+TEST_F(RequestHandlerTest, BadMessageAfterHelloIsAnsweredAndNotFatal) {
+  Hello();
+  out_.sent.clear();
   handler_.OnBadMessage("garbage");
-  EXPECT_EQ(OnlyError().code, ErrorCode::kBadMessage);
+  const p::Error e = OnlyError();
+  EXPECT_EQ(e.code, ErrorCode::kBadMessage);
+  EXPECT_EQ(e.scope, p::ErrorScope::kMessage);
+  EXPECT_FALSE(e.fatal);
   EXPECT_FALSE(out_.closed);
-  Hello();  // the connection still works
+  handler_.OnMessage(p::Ping{4});  // the connection still works
+  EXPECT_EQ(out_.All<p::Pong>().size(), 1u);
+}
+
+TEST_F(RequestHandlerTest, BadMessageBeforeHelloIsFatal) {
+  // E.g. a Hello whose name is not valid UTF-8 (protobuf refuses to parse it).
+  handler_.OnBadMessage("not a parsable ClientMessage");
+  const p::Error e = OnlyError();
+  EXPECT_EQ(e.code, ErrorCode::kBadMessage);
+  EXPECT_TRUE(e.fatal);
+  EXPECT_EQ(e.scope, p::ErrorScope::kConnection);
+  EXPECT_TRUE(out_.closed);
+}
+
+TEST_F(RequestHandlerTest, OverlongClientNameIsFatal) {
+  handler_.OnMessage(p::Hello{p::kProtocolVersion, std::string(65, 'n')});
+  const p::Error e = OnlyError();
+  EXPECT_EQ(e.code, ErrorCode::kBadMessage);
+  EXPECT_TRUE(e.fatal);
+  EXPECT_TRUE(out_.closed);
+  EXPECT_FALSE(handler_.handshaken());
+}
+
+TEST_F(RequestHandlerTest, ClientNameOfExactlyTheLimitIsAccepted) {
+  handler_.OnMessage(p::Hello{p::kProtocolVersion, std::string(64, 'n')});
+  EXPECT_TRUE(handler_.handshaken());
+  EXPECT_EQ(out_.All<p::WorldInfo>().size(), 1u);
 }
 
 TEST_F(RequestHandlerTest, FatalFrameErrorsCloseAndDropWork) {
@@ -182,28 +219,66 @@ TEST_F(RequestHandlerTest, NonFiniteAndOutOfWorldRegionsAreBadRegions) {
   ExpectRejected(Box(1, glm::dvec3(kNaN, 0, 0), glm::dvec3(1)), ErrorCode::kBadRegion);
   ExpectRejected(Box(1, glm::dvec3(0), glm::dvec3(1, kInf, 1)), ErrorCode::kBadRegion);
   ExpectRejected(Box(1, glm::dvec3(0), glm::dvec3(1, 1, -kInf)), ErrorCode::kBadRegion);
-  ExpectRejected(Box(1, glm::dvec3(0), glm::dvec3(81, 1, 1)), ErrorCode::kBadRegion);
+  // The reach: the bounds (+-64) grown by their largest extent (128) on every side.
+  ExpectRejected(Box(1, glm::dvec3(0), glm::dvec3(193, 1, 1)), ErrorCode::kBadRegion);
   ExpectRejected(Box(1, glm::dvec3(-1e300), glm::dvec3(1)), ErrorCode::kBadRegion);
+  ExpectRejected(Sphere(1, glm::dvec3(0), 193), ErrorCode::kBadRegion);
   ExpectRejected(Sphere(1, glm::dvec3(0, kNaN, 0), 5), ErrorCode::kBadRegion);
   ExpectRejected(Sphere(1, glm::dvec3(0), kNaN), ErrorCode::kBadRegion);
   ExpectRejected(Sphere(1, glm::dvec3(0), kInf), ErrorCode::kBadRegion);
-  ExpectRejected(Sphere(1, glm::dvec3(75, 0, 0), 10), ErrorCode::kBadRegion);  // pokes out
   p::RegionRequest r = Box(1, glm::dvec3(0), glm::dvec3(1));
   r.focus = glm::dvec3(0, 0, kNaN);
   ExpectRejected(r, ErrorCode::kBadRegion);
-  r.focus = glm::dvec3(0, 0, 1000);
+  r.focus = glm::dvec3(0, 0, 193);
   ExpectRejected(r, ErrorCode::kBadRegion);
-  // The margin: one chunk beyond the bounds is still accepted.
+  p::RegionRequest none = Box(1, glm::dvec3(0), glm::dvec3(1));
+  none.kind = p::RegionRequest::Kind::kNone;  // neither box nor sphere on the wire
+  ExpectRejected(none, ErrorCode::kBadRegion);
+}
+
+TEST_F(RequestHandlerTest, RegionsPastTheWorldsEdgeAreClipped) {
+  Hello();
+  // A box reaching 17 m past the +x edge (64) gets only the chunks meeting the bounds:
+  // x chunks 3 and 4 (4 covers [64, 80) and touches the bound), not 5.
   out_.sent.clear();
-  handler_.OnMessage(Box(1, glm::dvec3(64), glm::dvec3(79.9)));
+  handler_.OnMessage(Box(1, glm::dvec3(50, 0, 0), glm::dvec3(81, 1, 1)));
   EXPECT_TRUE(out_.All<p::Error>().empty());
+  std::set<int> xs;
+  for (const ChunkJob& j : source_.jobs) xs.insert(j.key.x);
+  EXPECT_EQ(xs, (std::set<int>{3, 4}));
+  CompleteAll();
+  ASSERT_EQ(out_.All<p::RegionComplete>().size(), 1u);
+  EXPECT_EQ(out_.All<p::RegionComplete>()[0].chunks_total, 2u);
+  // A sphere poking out is clipped the same way.
+  out_.sent.clear();
+  handler_.OnMessage(Sphere(2, glm::dvec3(75, 0, 0), 10));
+  EXPECT_TRUE(out_.All<p::Error>().empty());
+  for (const ChunkJob& j : source_.jobs) EXPECT_LE(j.key.x, 4);
+  CompleteAll();
+  // Wholly outside the world but within its reach: answered at once with no chunks.
+  out_.sent.clear();
+  handler_.OnMessage(Box(3, glm::dvec3(100), glm::dvec3(120)));
+  EXPECT_TRUE(source_.jobs.empty());
+  const auto done = out_.All<p::RegionComplete>();
+  ASSERT_EQ(done.size(), 1u);
+  EXPECT_EQ(done[0].request_id, 3u);
+  EXPECT_EQ(done[0].chunks_total, 0u);
+  EXPECT_FALSE(done[0].cancelled);
 }
 
 TEST_F(RequestHandlerTest, InvertedBoxAndNonPositiveRadiusAreBadRegions) {
   Hello();
   ExpectRejected(Box(1, glm::dvec3(0, 5, 0), glm::dvec3(1, 4, 1)), ErrorCode::kBadRegion);
-  ExpectRejected(Sphere(1, glm::dvec3(0), 0), ErrorCode::kBadRegion);
   ExpectRejected(Sphere(1, glm::dvec3(0), -3), ErrorCode::kBadRegion);
+}
+
+TEST_F(RequestHandlerTest, RadiusZeroIsThePointsChunks) {
+  Hello();
+  out_.sent.clear();
+  handler_.OnMessage(Sphere(1, glm::dvec3(8, 8, 8), 0));  // inside chunk (0, 0, 0)
+  EXPECT_TRUE(out_.All<p::Error>().empty());
+  ASSERT_EQ(source_.jobs.size(), 1u);
+  EXPECT_EQ(source_.jobs[0].key, (ChunkKey{0, 0, 0}));
 }
 
 TEST_F(RequestHandlerTest, RegionsOverTheChunkLimitAreRefused) {
@@ -413,6 +488,7 @@ TEST_F(RequestHandlerTest, CancelOfAnUnknownRequestIsNotFatal) {
   EXPECT_EQ(e.code, ErrorCode::kUnknownRequest);
   EXPECT_EQ(e.request_id, 42u);
   EXPECT_FALSE(e.fatal);
+  EXPECT_EQ(e.scope, p::ErrorScope::kMessage);
   EXPECT_FALSE(out_.closed);
 }
 
@@ -426,9 +502,9 @@ TEST_F(RequestHandlerTest, AbandonedChunkOfALiveRequestIsAnInternalError) {
   const p::Error e = OnlyError();
   EXPECT_EQ(e.code, ErrorCode::kInternal);
   EXPECT_EQ(e.request_id, 3u);
-  const auto done = out_.All<p::RegionComplete>();
-  ASSERT_EQ(done.size(), 1u);
-  EXPECT_TRUE(done[0].cancelled);
+  EXPECT_EQ(e.scope, p::ErrorScope::kRequest);
+  // The error ends the request: no RegionComplete follows it.
+  EXPECT_TRUE(out_.All<p::RegionComplete>().empty());
   EXPECT_FALSE(handler_.busy());
 }
 
