@@ -1,8 +1,8 @@
 find_package(nlohmann_json CONFIG REQUIRED)
 add_library(cave_client_lib STATIC bitmap_font.cpp chunk_check.cpp cli_args.cpp
   fetch_command.cpp generate_command.cpp health_command.cpp info_command.cpp latency_plot.cpp
-  load_client.cpp load_command.cpp model_command.cpp move_pattern.cpp net/handshake.cpp
-  net/stream_client.cpp replay_command.cpp replay_manifest.cpp view_region.cpp)
+  load_client.cpp load_command.cpp load_requests.cpp model_command.cpp move_pattern.cpp net/handshake.cpp
+  net/stream_client.cpp region_receiver.cpp replay_command.cpp replay_manifest.cpp view_region.cpp)
 target_link_libraries(cave_client_lib PUBLIC cave_common cave_proto spdlog::spdlog
   nlohmann_json::nlohmann_json Threads::Threads)
 # Asio is used only inside net/*.cpp (its headers stay out of the library's interface).

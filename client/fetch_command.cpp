@@ -1,5 +1,6 @@
 #include "client/fetch_command.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -15,10 +16,10 @@
 #include <glm/vector_relational.hpp>
 #include <nlohmann/json.hpp>
 
-#include "client/chunk_check.h"
 #include "client/cli_args.h"
 #include "client/net/handshake.h"
 #include "client/net/stream_client.h"
+#include "client/region_receiver.h"
 #include "common/chunk/chunk_encoding.h"
 #include "common/chunk/chunk_weld.h"
 #include "common/chunk/region.h"
@@ -115,11 +116,11 @@ class Fetch {
     return true;
   }
 
-  // Sends the request and receives until RegionComplete (or a failure). `expected` is
-  // the region's chunk set in its canonical order.
-  bool Stream(const p::RegionRequest& request, const std::vector<ChunkKey>& expected) {
-    for (const ChunkKey& k : expected) slots_.emplace(k, std::nullopt);
-    expected_ = expected.size();
+  // Sends the request and receives until RegionComplete (or a failure), every message
+  // judged by `receiver` (made for `request`; it must outlive the call).
+  bool Stream(const p::RegionRequest& request, RegionReceiver* receiver) {
+    receiver_ = receiver;
+    expected_ = receiver->keys().size();
     std::string error;
     start_ = Clock::now();
     if (!client_->Send(request, timeout_, &error)) {
@@ -162,7 +163,7 @@ class Fetch {
         ShowProgress();
         return OnComplete(*done);
       } else if (const auto* e = std::get_if<p::Error>(&r.message)) {
-        Fail(ErrorText(*e));
+        Fail(ServerErrorText(*e));
         return false;
       } else if (const auto* bye = std::get_if<p::Goodbye>(&r.message)) {
         Fail("the server said goodbye: " + bye->reason);
@@ -190,11 +191,11 @@ class Fetch {
   // The received chunk of `key`, or nullptr.
   const p::ChunkData* data(const ChunkKey& key) const {
     const auto it = slots_.find(key);
-    return it != slots_.end() && it->second ? &it->second->data : nullptr;
+    return it != slots_.end() ? &it->second.data : nullptr;
   }
   const ChunkMesh* mesh(const ChunkKey& key) const {
     const auto it = slots_.find(key);
-    return it != slots_.end() && it->second ? &it->second->mesh : nullptr;
+    return it != slots_.end() ? &it->second.mesh : nullptr;
   }
 
  private:
@@ -203,60 +204,44 @@ class Fetch {
     ChunkMesh mesh;
   };
 
-  static std::string ErrorText(const p::Error& e) {
-    return std::string("server error ") + p::ErrorCodeName(e.code) + (e.fatal ? " (fatal)" : "") +
-           ": " + e.message;
-  }
-
   void OnChunk(const p::ChunkData& chunk) {
     if (received_ == 0) first_chunk_seconds_ = SecondsSince(start_);
-    const std::string name = "chunk " + chunk.key.ToString();
-    if (chunk.request_id != kRequestId) {
-      Fail(name + " for unknown request " + std::to_string(chunk.request_id));
+    if (chunk.request_id != receiver_->request_id()) {
+      Fail("chunk " + chunk.key.ToString() + " for unknown request " +
+           std::to_string(chunk.request_id));
       return;
     }
-    const auto slot = slots_.find(chunk.key);
-    if (slot == slots_.end()) {
-      Fail(name + " is not in the region");
-      return;
-    }
-    if (slot->second) {
-      Fail(name + " was sent twice");
-      return;
-    }
-    ++received_;
-    mesh_bytes_ += chunk.mesh.size();
-    std::string kind;
     ChunkMesh decoded;
-    if (std::string why = CheckChunk(chunk, info_, &kind, &decoded); !why.empty()) {
-      if (kind == "hash") ++hash_failures_;
-      Fail(why);
+    const RegionReceiver::Outcome o = receiver_->OnChunk(chunk, &decoded);
+    received_ = receiver_->received();
+    if (o.event == RegionReceiver::Event::kChunk || o.event == RegionReceiver::Event::kBadChunk) {
+      mesh_bytes_ += chunk.mesh.size();
+    }
+    if (o.event != RegionReceiver::Event::kChunk) {
+      if (o.kind == "hash") ++hash_failures_;
+      Fail(o.message);
       return;
     }
     // Raw float buffers for comparison: float3 position + float3 normal per vertex,
     // three u32 indices per triangle.
     float_bytes_ += decoded.positions.size() * 24 + decoded.triangles.size() * 12;
-    slot->second = Received{chunk, std::move(decoded)};
+    slots_.insert_or_assign(chunk.key, Received{chunk, std::move(decoded)});
   }
 
   bool OnComplete(const p::RegionComplete& done) {
-    if (done.request_id != kRequestId) {
+    if (done.request_id != receiver_->request_id()) {
       Fail("RegionComplete for unknown request " + std::to_string(done.request_id));
+      return false;
     }
-    if (done.cancelled) Fail("the server cancelled the request");
-    if (done.chunks_total != expected_ || done.chunks_sent != received_ ||
-        done.chunks_skipped != 0) {
-      Fail("RegionComplete says " + std::to_string(done.chunks_total) + " chunks, " +
-           std::to_string(done.chunks_sent) + " sent, " + std::to_string(done.chunks_skipped) +
-           " skipped; the region has " + std::to_string(expected_) + " and " +
-           std::to_string(received_) + " arrived");
+    const RegionReceiver::Outcome o = receiver_->OnComplete(done);
+    if (o.event == RegionReceiver::Event::kCancelled) Fail("the server cancelled the request");
+    if (o.event == RegionReceiver::Event::kMismatch) Fail(o.message);
+    const std::vector<ChunkKey> missing = receiver_->Missing();
+    for (size_t i = 0; i < missing.size() && i < 3; ++i) {
+      Fail("chunk " + missing[i].ToString() + " is missing or failed its checks");
     }
-    size_t missing = 0;
-    for (const auto& [key, slot] : slots_) {
-      if (slot) continue;
-      if (++missing <= 3) Fail("chunk " + key.ToString() + " is missing or failed its checks");
-    }
-    if (missing > 3) Fail(std::to_string(missing) + " chunks missing or failed in all");
+    if (missing.size() > 3)
+      Fail(std::to_string(missing.size()) + " chunks missing or failed in all");
     return errors_.empty();
   }
 
@@ -272,7 +257,8 @@ class Fetch {
   bool quiet_;
   milliseconds timeout_;
   p::WorldInfo info_;
-  std::map<ChunkKey, std::optional<Received>> slots_;
+  RegionReceiver* receiver_ = nullptr;
+  std::map<ChunkKey, Received> slots_;  // the chunks that passed
   size_t expected_ = 0, received_ = 0;
   uint64_t hash_failures_ = 0, mesh_bytes_ = 0, float_bytes_ = 0;
   double first_chunk_seconds_ = 0;
@@ -369,23 +355,18 @@ int RunFetchCommand(int argc, char** argv, int first) {
     lo = request.centre - v[3];
     hi = request.centre + v[3];
   }
-  // Bound the region before listing its chunks (a mistyped radius must not exhaust
-  // memory); the server's own limit, in WorldInfo, is usually lower and it says so.
-  const int chunk_size = static_cast<int>(info.chunk_size);
-  const ChunkRange range = ChunkRangeOfBox(lo, hi, info.voxel_size, chunk_size);
-  const bool in_int32 = glm::all(glm::greaterThanEqual(range.lo, glm::i64vec3(INT32_MIN))) &&
-                        glm::all(glm::lessThanEqual(range.hi, glm::i64vec3(INT32_MAX)));
-  if (range.Count() > kMaxChunks || !in_int32) {
-    std::fprintf(stderr, "cave-client fetch: the region meets %llu chunks; the limit is %llu\n",
-                 static_cast<unsigned long long>(range.Count()),
-                 static_cast<unsigned long long>(kMaxChunks));
+  // The chunk set by the server's own rule, bounded before anything is listed (a
+  // mistyped radius must not exhaust memory); the server's limit, in WorldInfo, is
+  // usually lower and it says so.
+  std::optional<RegionReceiver> receiver =
+      RegionReceiver::Create(request, info, kMaxChunks, &error);
+  if (!receiver) {
+    std::fprintf(stderr, "cave-client fetch: %s\n", error.c_str());
     return 1;
   }
-  const std::vector<ChunkKey> keys =
-      region->kind == p::RegionRequest::Kind::kBox
-          ? ChunksOfBox(request.box_min, request.box_max, info.voxel_size, chunk_size)
-          : ChunksOfSphere(request.centre, request.radius, info.voxel_size, chunk_size);
-  const bool streamed = fetch.Stream(request, keys);
+  std::vector<ChunkKey> keys = receiver->keys();
+  std::sort(keys.begin(), keys.end());
+  const bool streamed = fetch.Stream(request, &*receiver);
   client.Close();
   const double stream_seconds = SecondsSince(start);
   fetch.EndProgress();

@@ -7,9 +7,10 @@
 #include <thread>
 #include <variant>
 
-#include "client/chunk_check.h"
+#include "client/load_requests.h"
 #include "client/net/handshake.h"
 #include "client/net/stream_client.h"
+#include "client/region_receiver.h"
 #include "client/view_region.h"
 #include "common/chunk/region.h"
 
@@ -50,12 +51,6 @@ double Ms(Clock::duration d) {
   return std::chrono::duration<double, std::milli>(d).count();
 }
 
-struct OpenRequest {
-  std::set<ChunkKey> keys, received;
-  Clock::time_point sent;
-  bool any_chunk = false, cancel_sent = false;
-};
-
 class Session {
  public:
   Session(const LoadClientOptions& o, LoadCounters* c, LoadClientResult* r) : o_(o), c_(c), r_(r) {}
@@ -77,6 +72,8 @@ class Session {
       if (!Open()) continue;
       backoff = kBackoffFirst;
       Stream();
+      requests_.Abandon();
+      SyncTally();
       if (client_.connected()) {
         r_->connected_at_end = true;
         client_.Close();
@@ -118,8 +115,8 @@ class Session {
       mover_.emplace(o_.pattern, o_.seed, info->spawn, info->bounds_min, info->bounds_max);
     }
     world_ = *info;
-    open_.clear();
-    raced_cancels_.clear();
+    requests_ = LoadRequests();
+    synced_ = LoadTally{};
     last_keys_.clear();
     r_->ever_connected = true;
     ++c_->connected;
@@ -149,7 +146,7 @@ class Session {
           std::max(milliseconds(1), std::chrono::ceil<milliseconds>(wait - Clock::now())));
       AccountBytes();
       if (r.status == StreamClient::Status::kTimeout) {
-        if (!open_.empty() && Clock::now() - last_message > kSilenceTimeout) {
+        if (requests_.open() > 0 && Clock::now() - last_message > kSilenceTimeout) {
           Error("timeout", "no message for " + std::to_string(kSilenceTimeout.count()) + " ms");
           client_.Close();
           return;
@@ -176,7 +173,7 @@ class Session {
   }
 
   bool StepAndRequest() {
-    const glm::dvec3 pos = open_.empty() && !stepped_
+    const glm::dvec3 pos = requests_.open() == 0 && !stepped_
                                ? mover_->position()
                                : mover_->Step(kLoadStepInterval.count() / 1000.0);
     stepped_ = true;
@@ -187,19 +184,17 @@ class Session {
     ++next_id_;
     last_keys_ = view.keys;
     std::string error;
-    for (auto& [id, open] : open_) {
-      if (open.cancel_sent) continue;
+    for (const uint32_t id : requests_.CancelAll()) {
       if (!client_.Send(p::Cancel{id}, kConnectTimeout, &error)) {
         Error("send", error);
         return false;
       }
-      open.cancel_sent = true;
       ++c_->cancels;
     }
     // The server allows max_requests_in_flight; cancelled ones close quickly, so wait
     // for one to close rather than be refused.
     const uint32_t limit = world_->limits.max_requests_in_flight;
-    if (limit > 0 && open_.size() >= limit) {
+    if (limit > 0 && requests_.open() >= limit) {
       last_keys_.clear();  // try again at the next step
       return true;
     }
@@ -215,15 +210,19 @@ class Session {
       held.resize(cap);
     }
     for (const ChunkKey& k : held) view.request.held.push_back({k, held_.at(k)});
+    std::optional<RegionReceiver> receiver =
+        RegionReceiver::Create(view.request, *world_, kMaxViewChunks, &error);
+    if (!receiver) {
+      Error("request", "cannot request the view region: " + error);
+      return false;
+    }
     const auto sent = Clock::now();
     if (!client_.Send(view.request, kConnectTimeout, &error)) {
       Error("send", error);
       return false;
     }
-    ++c_->requests;
-    OpenRequest& open = open_[view.request.request_id];
-    open.keys.insert(view.keys.begin(), view.keys.end());
-    open.sent = sent;
+    requests_.Sent(std::move(*receiver), sent);
+    SyncTally();
     return true;
   }
 
@@ -237,91 +236,42 @@ class Session {
 
   // False if the connection must be dropped.
   bool OnMessage(const p::ServerMessage& message) {
-    if (const auto* chunk = std::get_if<p::ChunkData>(&message)) {
-      OnChunk(*chunk);
-      return true;
-    }
-    if (const auto* done = std::get_if<p::RegionComplete>(&message)) {
-      OnComplete(*done);
-      return true;
-    }
-    if (const auto* e = std::get_if<p::Error>(&message)) {
-      // A Cancel that crossed its request's RegionComplete on the wire: harmless.
-      if (e->code == p::ErrorCode::kUnknownRequest && raced_cancels_.erase(e->request_id) > 0) {
+    using Kind = LoadRequests::Event::Kind;
+    const LoadRequests::Event e = requests_.OnMessage(message);
+    SyncTally();
+    switch (e.kind) {
+      case Kind::kNone:
         return true;
-      }
-      Error(std::string("server_") + p::ErrorCodeName(e->code), e->message);
-      open_.erase(e->request_id);
-      return !e->fatal;
+      case Kind::kChunk:
+        ++c_->chunks;
+        c_->mesh_bytes += e.mesh_bytes;
+        held_[e.key] = e.hash;
+        if (e.first) r_->first_chunk.push_back({Seconds(e.sent), Ms(Clock::now() - e.sent)});
+        return true;
+      case Kind::kCompleted:
+        r_->region.push_back({Seconds(e.sent), Ms(Clock::now() - e.sent)});
+        return true;
+      case Kind::kCancelled:
+        return true;
+      case Kind::kProblem:
+        Error(e.problem, e.message, e.violation);
+        return true;
+      case Kind::kDrop:
+        Error(e.problem, e.message, e.violation);
+        return false;
     }
-    if (const auto* bye = std::get_if<p::Goodbye>(&message)) {
-      Error("goodbye", "the server said goodbye: " + bye->reason);
-      return false;
-    }
-    if (std::holds_alternative<p::Pong>(message)) return true;
-    Error("unexpected", "unexpected message from the server", true);
     return false;
   }
 
-  void OnChunk(const p::ChunkData& chunk) {
-    auto it = open_.find(chunk.request_id);
-    const std::string name = "chunk " + chunk.key.ToString();
-    if (it == open_.end()) {
-      Error("unknown_request",
-            name + " for request " + std::to_string(chunk.request_id) + ", which is not open",
-            true);
-      return;
-    }
-    OpenRequest& open = it->second;
-    if (!open.keys.count(chunk.key)) {
-      Error("not_in_region", name + " is not in request " + std::to_string(chunk.request_id), true);
-      return;
-    }
-    if (!open.received.insert(chunk.key).second) {
-      Error("duplicate", name + " was sent twice", true);
-      return;
-    }
-    std::string kind;
-    if (std::string why = CheckChunk(chunk, *world_, &kind); !why.empty()) {
-      Error(kind, why, true);
-      return;
-    }
-    ++c_->chunks;
-    c_->mesh_bytes += chunk.mesh.size();
-    held_[chunk.key] = chunk.hash;
-    if (!open.any_chunk) {
-      open.any_chunk = true;
-      r_->first_chunk.push_back({Seconds(open.sent), Ms(Clock::now() - open.sent)});
-    }
-  }
-
-  void OnComplete(const p::RegionComplete& done) {
-    auto it = open_.find(done.request_id);
-    if (it == open_.end()) {
-      Error("unknown_request",
-            "RegionComplete for request " + std::to_string(done.request_id) + ", not open", true);
-      return;
-    }
-    const OpenRequest& open = it->second;
-    c_->chunks_skipped += done.chunks_skipped;
-    if (!done.cancelled) {
-      if (done.chunks_total != open.keys.size() || done.chunks_sent != open.received.size() ||
-          done.chunks_sent + done.chunks_skipped != done.chunks_total) {
-        Error("complete_mismatch",
-              "RegionComplete of request " + std::to_string(done.request_id) + " says " +
-                  std::to_string(done.chunks_total) + " chunks, " +
-                  std::to_string(done.chunks_sent) + " sent, " +
-                  std::to_string(done.chunks_skipped) + " skipped; the region has " +
-                  std::to_string(open.keys.size()) + " and " +
-                  std::to_string(open.received.size()) + " arrived",
-              true);
-      } else {
-        ++c_->completed;
-        r_->region.push_back({Seconds(open.sent), Ms(Clock::now() - open.sent)});
-      }
-      if (open.cancel_sent) raced_cancels_.insert(done.request_id);
-    }
-    open_.erase(it);
+  // Adds what the requests' tally gained since the last call to the shared counters.
+  void SyncTally() {
+    const LoadTally& t = requests_.tally();
+    c_->requests += t.requests - synced_.requests;
+    c_->completed += t.completed - synced_.completed;
+    c_->cancelled += t.cancelled - synced_.cancelled;
+    c_->failed += t.failed - synced_.failed;
+    c_->abandoned += t.abandoned - synced_.abandoned;
+    synced_ = t;
   }
 
   double Seconds(Clock::time_point t) const {
@@ -336,9 +286,9 @@ class Session {
   std::optional<MovePattern> mover_;
   bool stepped_ = false;
   std::map<ChunkKey, uint64_t> held_;
-  std::map<uint32_t, OpenRequest> open_;
+  LoadRequests requests_;            // of the current connection
+  LoadTally synced_;                 // requests_'s tally as last added to the counters
   std::vector<ChunkKey> last_keys_;  // of the last request sent on this connection
-  std::set<uint32_t> raced_cancels_;
   uint32_t next_id_ = 1;
   uint64_t bytes_seen_ = 0;
 };

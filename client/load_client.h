@@ -4,9 +4,9 @@
 // region with the chunks it already holds in the held list (so the server skips them)
 // and cancels the previous request if that is still open. Region latency is therefore
 // measured on the requests that completed: under overload, requests slower than the
-// walk are cancelled (counted) rather than measured. Every chunk is checked
-// (chunk_check.h, and its key must be in its request's chunk set, once); every
-// RegionComplete is checked against what arrived. A dropped connection (closed, error,
+// walk are cancelled (counted) rather than measured. Every chunk and RegionComplete is
+// checked by the request's RegionReceiver; how each request ended is counted exactly
+// once by LoadRequests (load_requests.h). A dropped connection (closed, error,
 // Goodbye, silence) is re-opened with bounded exponential backoff, counted as a
 // reconnect.
 //
@@ -32,7 +32,10 @@ inline constexpr std::chrono::milliseconds kLoadStepInterval{500};
 
 struct LoadCounters {
   std::atomic<uint64_t> connected{0};  // connections open now
-  std::atomic<uint64_t> requests{0}, completed{0}, cancels{0};
+  // How requests ended (load_requests.h): requests = completed + cancelled + failed +
+  // abandoned + those open now. `cancels` counts the Cancel messages sent.
+  std::atomic<uint64_t> requests{0}, completed{0}, cancelled{0}, failed{0}, abandoned{0};
+  std::atomic<uint64_t> cancels{0};
   std::atomic<uint64_t> chunks{0}, chunks_skipped{0}, mesh_bytes{0}, wire_bytes{0};
   std::atomic<uint64_t> errors{0}, validation_failures{0}, reconnects{0};
 };

@@ -168,7 +168,8 @@ int RunLoadCommand(int argc, char** argv, int first) {
   std::printf(
       "load: %d clients, pattern %s, %.1f s\n"
       "  connections held at the end: %d (never connected: %d, reconnects %llu)\n"
-      "  requests %llu (completed %llu, cancelled %llu)\n"
+      "  requests %llu (completed %llu, cancelled %llu, failed %llu, open at the end or "
+      "dropped %llu; cancels sent %llu)\n"
       "  chunks %llu (%.1f/s), skipped as held %llu, %.2f MB/s on the wire\n"
       "  first chunk ms: p50 %.1f  p90 %.1f  p99 %.1f  max %.1f  (%zu)\n"
       "  region ms:      p50 %.1f  p90 %.1f  p99 %.1f  max %.1f  (%zu)\n"
@@ -177,6 +178,9 @@ int RunLoadCommand(int argc, char** argv, int first) {
       static_cast<unsigned long long>(counters.reconnects.load()),
       static_cast<unsigned long long>(counters.requests.load()),
       static_cast<unsigned long long>(counters.completed.load()),
+      static_cast<unsigned long long>(counters.cancelled.load()),
+      static_cast<unsigned long long>(counters.failed.load()),
+      static_cast<unsigned long long>(counters.abandoned.load()),
       static_cast<unsigned long long>(counters.cancels.load()),
       static_cast<unsigned long long>(chunks), static_cast<double>(chunks) / seconds,
       static_cast<unsigned long long>(counters.chunks_skipped.load()),
@@ -201,7 +205,11 @@ int RunLoadCommand(int argc, char** argv, int first) {
     j["duration_s"] = seconds;
     j["requests"] = counters.requests.load();
     j["requests_completed"] = counters.completed.load();
-    j["requests_cancelled"] = counters.cancels.load();
+    j["requests_cancelled"] = counters.cancelled.load();
+    j["requests_failed"] = counters.failed.load();
+    // Open when the run ended, or on a connection that dropped.
+    j["requests_abandoned"] = counters.abandoned.load();
+    j["cancels_sent"] = counters.cancels.load();
     j["chunks"] = chunks;
     j["chunks_skipped"] = counters.chunks_skipped.load();
     j["chunks_per_s"] = static_cast<double>(chunks) / seconds;

@@ -10,12 +10,12 @@
 #include <string>
 #include <variant>
 
-#include "client/chunk_check.h"
 #include "client/cli_args.h"
 #include "client/load_client.h"
 #include "client/move_pattern.h"
 #include "client/net/handshake.h"
 #include "client/net/stream_client.h"
+#include "client/region_receiver.h"
 #include "client/replay_manifest.h"
 #include "client/view_region.h"
 #include "common/chunk/region.h"
@@ -43,70 +43,50 @@ int Fail(const char* command, const std::string& message) {
   return 1;
 }
 
-// The chunk set the server must send for `r`, or std::nullopt if it is too large.
-std::optional<std::vector<ChunkKey>> ChunksOf(const p::RegionRequest& r, const p::WorldInfo& w) {
-  const int cs = static_cast<int>(w.chunk_size);
-  const bool box = r.kind == p::RegionRequest::Kind::kBox;
-  const glm::dvec3 lo = box ? r.box_min : r.centre - r.radius;
-  const glm::dvec3 hi = box ? r.box_max : r.centre + r.radius;
-  if (ChunkRangeOfBox(lo, hi, w.voxel_size, cs).Count() > 8 * kMaxRegionChunks) return std::nullopt;
-  return box ? ChunksOfBox(lo, hi, w.voxel_size, cs)
-             : ChunksOfSphere(r.centre, r.radius, w.voxel_size, cs);
-}
-
 // Sends `request` and receives until its RegionComplete. The hashes of the chunks
 // received, or std::nullopt with *error (a check failed, a server Error, silence).
 std::optional<std::map<ChunkKey, uint64_t>> StreamRegion(StreamClient* client,
                                                          const p::WorldInfo& world,
                                                          const p::RegionRequest& request,
                                                          std::string* error) {
-  const std::optional<std::vector<ChunkKey>> keys = ChunksOf(request, world);
-  if (!keys) {
-    *error = "the region is too large";
-    return std::nullopt;
-  }
-  const std::set<ChunkKey> expected(keys->begin(), keys->end());
+  std::optional<RegionReceiver> receiver =
+      RegionReceiver::Create(request, world, kMaxRegionChunks, error);
+  if (!receiver) return std::nullopt;
   if (!client->Send(request, kTimeout, error)) return std::nullopt;
   std::map<ChunkKey, uint64_t> got;
   // Bounded: each message is a chunk of the region (at most |keys|, then a failure),
   // a Pong or the end; the count guards against a server looping on Pongs.
-  for (size_t messages = 0; messages <= expected.size() + 16; ++messages) {
+  for (size_t messages = 0; messages <= receiver->keys().size() + 16; ++messages) {
     const StreamClient::Received r = client->Receive(kTimeout);
     if (r.status != StreamClient::Status::kOk) {
       *error = "receiving: " + r.error;
       return std::nullopt;
     }
+    RegionReceiver::Outcome o;
     if (const auto* chunk = std::get_if<p::ChunkData>(&r.message)) {
       if (chunk->request_id != request.request_id) {
         *error = "chunk " + chunk->key.ToString() + " for another request";
         return std::nullopt;
       }
-      if (!expected.count(chunk->key)) {
-        *error = "chunk " + chunk->key.ToString() + " is not in the region";
-        return std::nullopt;
-      }
-      if (std::string why = CheckChunk(*chunk, world); !why.empty()) {
-        *error = why;
-        return std::nullopt;
-      }
-      if (!got.emplace(chunk->key, chunk->hash).second) {
-        *error = "chunk " + chunk->key.ToString() + " was sent twice";
-        return std::nullopt;
-      }
+      o = receiver->OnChunk(*chunk);
+      if (o.event == RegionReceiver::Event::kChunk) got.emplace(chunk->key, chunk->hash);
     } else if (const auto* done = std::get_if<p::RegionComplete>(&r.message)) {
-      if (done->cancelled) {
-        *error = "the server cancelled the request";
-        return std::nullopt;
-      }
-      return got;
+      o = receiver->OnComplete(*done);
+      if (o.event == RegionReceiver::Event::kComplete) return got;
+      if (o.event == RegionReceiver::Event::kCancelled)
+        o.message = "the server cancelled the request";
     } else if (const auto* e = std::get_if<p::Error>(&r.message)) {
-      *error = std::string("server error ") + p::ErrorCodeName(e->code) + ": " + e->message;
+      *error = ServerErrorText(*e);
       return std::nullopt;
     } else if (const auto* bye = std::get_if<p::Goodbye>(&r.message)) {
       *error = "the server said goodbye: " + bye->reason;
       return std::nullopt;
     } else if (!std::holds_alternative<p::Pong>(r.message)) {
       *error = "unexpected message from the server";
+      return std::nullopt;
+    }
+    if (!o.message.empty()) {
+      *error = o.message;
       return std::nullopt;
     }
   }

@@ -6,7 +6,7 @@
 
 #include <glm/common.hpp>
 
-#include "common/chunk/region.h"
+#include "common/protocol/region_chunks.h"
 
 namespace cave {
 
@@ -28,7 +28,9 @@ ViewRegion MakeViewRegion(const protocol::WorldInfo& world, const glm::dvec3& po
   v.request.centre = centre;
   v.request.radius = r;
   v.request.focus = centre;
-  v.keys = ChunksOfSphere(centre, r, world.voxel_size, static_cast<int>(world.chunk_size));
+  // The chunk set by the server's rule (clipped to the world), in key order.
+  v.keys = protocol::ChunksOfRequest(v.request, world, kMaxViewChunks).keys;
+  std::sort(v.keys.begin(), v.keys.end());
   return v;
 }
 

@@ -1,9 +1,9 @@
 // The region a simulated game client asks for around its position: a sphere of radius
 // R (metres) centred on it, with the focus at the centre so the nearest chunks come
-// first. The server refuses a region that leaves the world's bounds grown by one chunk
-// (server/request_handler.h), so the centre is clamped into the bounds and the radius
-// shrunk to fit inside the grown bounds (minus kViewRegionSlack, so rounding in
-// centre +- radius cannot step outside).
+// first. The centre is clamped into the world's bounds and the radius shrunk to fit
+// inside the bounds grown by one chunk (minus kViewRegionSlack, so rounding in centre +-
+// radius cannot step outside): the server would clip a larger sphere to the world
+// anyway (common/protocol/region_chunks.h), and recorded manifests keep these regions.
 //
 // Thread safety: pure functions.
 #pragma once
@@ -19,10 +19,12 @@
 namespace cave {
 
 inline constexpr double kViewRegionSlack = 0.01;  // metres
+// More than any view radius meets; the server's own limit applies on top.
+inline constexpr uint64_t kMaxViewChunks = 50000;
 
 struct ViewRegion {
   protocol::RegionRequest request;  // sphere, focus = centre, empty held list
-  std::vector<ChunkKey> keys;       // its chunk set (common/chunk/region.h), key order
+  std::vector<ChunkKey> keys;       // its chunk set (region_chunks.h), key order
 };
 
 // The view region of `position` in `world` with request id `id`. Preconditions

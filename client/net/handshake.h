@@ -1,6 +1,6 @@
 // The opening of a streaming session: Hello, then the server's WorldInfo, checked for
-// the protocol version and a usable voxel and chunk size (the load, record and replay
-// commands; `fetch` has its own with progress output).
+// the protocol version and a usable voxel and chunk size; every streaming command
+// (fetch, load, record, replay) opens with it.
 //
 // Thread safety: as StreamClient (one thread per client).
 #pragma once

@@ -66,12 +66,17 @@ TEST_P(LoadTest, ReportsThroughputAndLatencyWithNoValidationFailure) {
   EXPECT_EQ(j["validation_failures"], 0);
   EXPECT_EQ(j["connections_held"], clients);
   EXPECT_TRUE(j["errors"].empty()) << j["errors"].dump();
-  // Every request completed, was cancelled, or was the one still open at the end.
+  // Every request ended exactly one way: completed, cancelled, failed, or still open
+  // when the run ended (abandoned) — at most a few per client, the cancelled ones whose
+  // RegionComplete was still on its way and the current one.
   const int requests = j["requests"].get<int>();
-  const int closed = j["requests_completed"].get<int>() + j["requests_cancelled"].get<int>();
+  const int abandoned = j["requests_abandoned"].get<int>();
   EXPECT_GE(requests, clients);
-  EXPECT_LE(closed, requests);
-  EXPECT_GE(closed, requests - clients);
+  EXPECT_EQ(j["requests_completed"].get<int>() + j["requests_cancelled"].get<int>() +
+                j["requests_failed"].get<int>() + abandoned,
+            requests);
+  EXPECT_EQ(j["requests_failed"], 0);
+  EXPECT_LE(abandoned, clients * 8);  // max_requests_in_flight per connection
   EXPECT_GT(j["chunks"].get<int>(), 0);
   EXPECT_GT(j["chunks_per_s"].get<double>(), 0);
   EXPECT_GT(j["bytes_per_s"].get<double>(), 0);

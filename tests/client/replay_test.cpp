@@ -3,7 +3,6 @@
 // replays against a fresh server; recording the same walk again gives the same
 // manifest; a manifest with one changed hash, a missing chunk or another generator
 // version fails, naming the request and the chunk.
-#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -12,13 +11,6 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/client/server_process.h"
-
-#ifndef CAVE_GOLDEN_DIR
-// tests/CMakeLists.txt gives cave_client_tests no CAVE_GOLDEN_DIR; tests/golden is next
-// to this file's directory (CMake compiles with absolute source paths).
-#define CAVE_GOLDEN_DIR \
-  (std::filesystem::path(__FILE__).parent_path().parent_path() / "golden").string()
-#endif
 
 namespace cave::test {
 namespace {
