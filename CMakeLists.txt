@@ -33,6 +33,13 @@ find_path(ASIO_INCLUDE_DIR asio.hpp REQUIRED)
 find_path(XXHASH_INCLUDE_DIR xxhash.h REQUIRED)
 find_library(XXHASH_LIBRARY xxhash REQUIRED)
 
+# Sources include each other by their path from the top ("common/noise/prng.h").
+include_directories(${PROJECT_SOURCE_DIR})
+
+# The layer table: which folder may include which (common/CMakeLists.txt links by it).
+include(cmake/layer_check.cmake)
+include(cmake/layers.cmake)
+
 add_subdirectory(common)
 add_subdirectory(proto)
 add_subdirectory(server)

@@ -1,7 +1,87 @@
-# The generation core: plain data in, plain data out. Depends on GLM, the standard
-# library, libpng (pictures) and xxHash (content hashes); never on Asio or protobuf.
-file(GLOB_RECURSE CAVE_COMMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(cave_common STATIC ${CAVE_COMMON_SOURCES})
-target_include_directories(cave_common PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${XXHASH_INCLUDE_DIR})
-target_link_libraries(cave_common PUBLIC glm::glm Threads::Threads PRIVATE PNG::PNG ${XXHASH_LIBRARY})
-target_compile_definitions(cave_common PUBLIC CAVE_VERSION="${PROJECT_VERSION}")
+# The generation core: plain data in, plain data out. One static library per folder,
+# cave_<folder>, linked to the libraries of exactly the folders that cmake/layers.cmake
+# lets it include; external libraries only where a folder uses them. GLM and the
+# standard library throughout; xxHash only in chunk/, libpng only in render/; never
+# Asio or protobuf. cave_common is every folder at once, for the layers above.
+
+# cave_common_library(FOLDER SOURCES...): the library cave_FOLDER of common/FOLDER.
+function(cave_common_library folder)
+  add_library(cave_${folder} STATIC ${ARGN})
+  target_link_libraries(cave_${folder} PUBLIC glm::glm)
+  foreach(dep IN LISTS CAVE_LAYER_common/${folder})
+    if(dep MATCHES "^common/(.+)$")
+      target_link_libraries(cave_${folder} PUBLIC cave_${CMAKE_MATCH_1})
+    endif()
+  endforeach()
+  set_property(GLOBAL APPEND PROPERTY CAVE_COMMON_LIBRARIES cave_${folder})
+endfunction()
+
+# Bottom to top, as in cmake/layers.cmake. One source a line.
+cave_common_library(noise
+  noise/fractal_noise.cpp
+  noise/lattice_hash.cpp
+  noise/noise_kind.cpp
+  noise/perlin_noise.cpp
+  noise/prng.cpp
+  noise/simplex_noise.cpp)
+
+cave_common_library(mesh
+  mesh/mesh_validation.cpp
+  mesh/mesh_writer.cpp)
+
+cave_common_library(octree
+  octree/flood_fill.cpp
+  octree/octree.cpp
+  octree/octree_builder.cpp
+  octree/voxel_grid.cpp)
+
+cave_common_library(distribution
+  distribution/bias.cpp
+  distribution/shape.cpp)
+
+cave_common_library(speleothem
+  speleothem/speleothem_field.cpp
+  speleothem/speleothem_params.cpp
+  speleothem/stalactite_profile.cpp)
+
+cave_common_library(surface
+  surface/boundary_face.cpp
+  surface/boundary_mesh.cpp
+  surface/corner_fans.cpp
+  surface/crack_patch.cpp
+  surface/laplacian_smoothing.cpp
+  surface/lattice_mesh.cpp
+  surface/vertex_normals.cpp)
+
+cave_common_library(world
+  world/cave_layout.cpp
+  world/primitive_index.cpp
+  world/world.cpp
+  world/world_field.cpp
+  world/world_spec.cpp)
+
+cave_common_library(chunk
+  chunk/chunk_encoding.cpp
+  chunk/chunk_generator.cpp
+  chunk/chunk_mesh.cpp
+  chunk/chunk_weld.cpp
+  chunk/component_cleanup.cpp
+  chunk/region.cpp)
+target_include_directories(cave_chunk PRIVATE ${XXHASH_INCLUDE_DIR})
+target_link_libraries(cave_chunk PRIVATE ${XXHASH_LIBRARY})
+
+cave_common_library(protocol
+  protocol/messages.cpp)
+
+cave_common_library(model
+  model/cave_model.cpp
+  model/distribution_function.cpp)
+
+cave_common_library(render
+  render/mesh_renderer.cpp
+  render/png_writer.cpp)
+target_link_libraries(cave_render PRIVATE PNG::PNG)
+
+get_property(CAVE_COMMON_LIBRARIES GLOBAL PROPERTY CAVE_COMMON_LIBRARIES)
+add_library(cave_common INTERFACE)
+target_link_libraries(cave_common INTERFACE ${CAVE_COMMON_LIBRARIES})

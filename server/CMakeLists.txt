@@ -11,3 +11,4 @@ target_link_libraries(cave_server_lib
 
 add_executable(cave-server main.cpp)
 target_link_libraries(cave-server PRIVATE cave_server_lib)
+target_compile_definitions(cave-server PRIVATE CAVE_VERSION="${PROJECT_VERSION}")

@@ -4,7 +4,7 @@
 #include <chrono>
 #include <cmath>
 
-#include "common/distribution/distribution_function.h"
+#include "common/model/distribution_function.h"
 #include "common/octree/flood_fill.h"
 #include "common/octree/octree_builder.h"
 #include "common/surface/boundary_face.h"

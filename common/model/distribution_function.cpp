@@ -1,4 +1,4 @@
-#include "common/distribution/distribution_function.h"
+#include "common/model/distribution_function.h"
 
 #include <cassert>
 #include <utility>

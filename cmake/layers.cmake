@@ -1,0 +1,41 @@
+# The layers of DESIGN.md as one table: every unit of the tree and the units it may
+# include. It is the only place the layer rules are written down: common/CMakeLists.txt
+# links each folder's library to the libraries of exactly the common/ folders listed
+# here, so the link graph is this table.
+#
+# cave_layer(UNIT [MAY_INCLUDE...]):
+#   UNIT is a folder (common/noise) or one file pair's stem (server/request_handler:
+#   server/request_handler.h and .cpp); a source belongs to the longest unit that
+#   holds it. A unit may include itself and the units under it; a listed entry allows
+#   the unit of that name and every unit under it (common allows every common/ folder).
+#   Three entries name external headers rather than folders: asio (<asio.hpp>,
+#   <asio/...>), protobuf (any *.pb.h, <google/protobuf/...>) and png (<png.h>); other
+#   system headers (GLM, xxHash, spdlog, the standard library) are not policed.
+# The graph must be acyclic. A new folder under common/ must be added here
+# before its first source builds.
+
+# The generation core, bottom to top. Derived from the real includes; each folder lists
+# only what it uses.
+cave_layer(common/noise)
+cave_layer(common/mesh)
+cave_layer(common/octree)
+cave_layer(common/distribution)
+cave_layer(common/speleothem common/distribution common/noise)
+cave_layer(common/surface common/mesh common/octree)
+cave_layer(common/world common/distribution common/noise common/octree common/speleothem)
+cave_layer(common/chunk common/mesh common/octree common/surface common/world)
+cave_layer(common/protocol common/chunk)
+cave_layer(common/model common/distribution common/mesh common/noise common/octree
+  common/speleothem common/surface)
+cave_layer(common/render common/mesh common/noise png)
+
+# Protobuf and its conversion to and from common/ types: the only place that sees *.pb.h.
+cave_layer(proto common protobuf)
+
+# The server: sockets through Asio, but the request handler never sees one.
+cave_layer(server common proto asio)
+cave_layer(server/request_handler common proto server)
+
+# The client: Asio only in its stream client (client/net).
+cave_layer(client common proto client)
+cave_layer(client/net common/protocol proto asio)
