@@ -36,9 +36,23 @@ find_library(XXHASH_LIBRARY xxhash REQUIRED)
 # Sources include each other by their path from the top ("common/noise/prng.h").
 include_directories(${PROJECT_SOURCE_DIR})
 
-# The layer table: which folder may include which (common/CMakeLists.txt links by it).
+# The layer rules (cmake/layers.cmake) fail the configure step, and the build: target
+# cave_layers re-runs the check whenever a source changes, and every library waits for it.
 include(cmake/layer_check.cmake)
 include(cmake/layers.cmake)
+cave_check_layers(${PROJECT_SOURCE_DIR})
+set(CAVE_LAYERS_INPUTS "")
+foreach(top IN LISTS CAVE_LAYER_SCANNED_ROOTS)
+  list(APPEND CAVE_LAYERS_INPUTS ${top}/*.h ${top}/*.hpp ${top}/*.cpp ${top}/*.cc)
+endforeach()
+file(GLOB_RECURSE CAVE_LAYERS_INPUTS CONFIGURE_DEPENDS ${CAVE_LAYERS_INPUTS})
+add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/cave_layers.stamp
+  COMMAND ${CMAKE_COMMAND} -DCAVE_LAYERS_ROOT=${PROJECT_SOURCE_DIR}
+    -DCAVE_LAYERS_STAMP=${CMAKE_BINARY_DIR}/cave_layers.stamp
+    -P ${PROJECT_SOURCE_DIR}/cmake/layer_check.cmake
+  DEPENDS ${CAVE_LAYERS_INPUTS} cmake/layers.cmake cmake/layer_check.cmake
+  COMMENT "Checking the layer rules (cmake/layers.cmake)")
+add_custom_target(cave_layers ALL DEPENDS ${CMAKE_BINARY_DIR}/cave_layers.stamp)
 
 add_subdirectory(common)
 add_subdirectory(proto)

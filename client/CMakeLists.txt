@@ -5,6 +5,7 @@ add_library(cave_client_lib STATIC bitmap_font.cpp chunk_check.cpp cli_args.cpp
   net/stream_client.cpp replay_command.cpp replay_manifest.cpp view_region.cpp)
 target_link_libraries(cave_client_lib PUBLIC cave_common cave_proto spdlog::spdlog
   nlohmann_json::nlohmann_json Threads::Threads)
+add_dependencies(cave_client_lib cave_layers)
 # Asio is used only inside net/*.cpp (its headers stay out of the library's interface).
 target_include_directories(cave_client_lib PRIVATE ${ASIO_INCLUDE_DIR})
 target_compile_definitions(cave_client_lib PRIVATE ASIO_STANDALONE ASIO_NO_DEPRECATED)

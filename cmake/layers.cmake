@@ -1,7 +1,10 @@
 # The layers of DESIGN.md as one table: every unit of the tree and the units it may
-# include. It is the only place the layer rules are written down: common/CMakeLists.txt
-# links each folder's library to the libraries of exactly the common/ folders listed
-# here, so the link graph is this table.
+# include. It is the only place the layer rules are written down:
+#   - cmake/layer_check.cmake scans every source under common/, proto/, server/ and
+#     client/ against it, at configure time and again at build time (target
+#     cave_layers, which every library waits for), and fails on a forbidden include;
+#   - common/CMakeLists.txt links each folder's library to the libraries of exactly the
+#     common/ folders listed here, so the link graph is this table.
 #
 # cave_layer(UNIT [MAY_INCLUDE...]):
 #   UNIT is a folder (common/noise) or one file pair's stem (server/request_handler:
@@ -11,7 +14,7 @@
 #   Three entries name external headers rather than folders: asio (<asio.hpp>,
 #   <asio/...>), protobuf (any *.pb.h, <google/protobuf/...>) and png (<png.h>); other
 #   system headers (GLM, xxHash, spdlog, the standard library) are not policed.
-# The graph must be acyclic. A new folder under common/ must be added here
+# The graph must be acyclic (checked). A new folder under common/ must be added here
 # before its first source builds.
 
 # The generation core, bottom to top. Derived from the real includes; each folder lists

@@ -7,6 +7,7 @@
 # cave_common_library(FOLDER SOURCES...): the library cave_FOLDER of common/FOLDER.
 function(cave_common_library folder)
   add_library(cave_${folder} STATIC ${ARGN})
+  add_dependencies(cave_${folder} cave_layers)  # no compiling past a layer violation
   target_link_libraries(cave_${folder} PUBLIC glm::glm)
   foreach(dep IN LISTS CAVE_LAYER_common/${folder})
     if(dep MATCHES "^common/(.+)$")

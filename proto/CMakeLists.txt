@@ -9,6 +9,7 @@ file(MAKE_DIRECTORY ${CAVE_PROTO_OUT})
 protobuf_generate(TARGET cave_proto LANGUAGE cpp PROTOC_OUT_DIR ${CAVE_PROTO_OUT})
 target_include_directories(cave_proto PUBLIC ${CAVE_PROTO_OUT})
 target_link_libraries(cave_proto PUBLIC protobuf::libprotobuf cave_common)
+add_dependencies(cave_proto cave_layers)
 
 # The built-in default world: the text file becomes a raw string literal, so the
 # program needs no data files. Editing the file re-runs the configure step.

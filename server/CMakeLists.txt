@@ -8,6 +8,7 @@ target_compile_definitions(cave_server_lib PUBLIC ASIO_STANDALONE ASIO_NO_DEPREC
 target_link_libraries(cave_server_lib
   PUBLIC cave_common cave_proto spdlog::spdlog Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(cave_server_lib cave_layers)
 
 add_executable(cave-server main.cpp)
 target_link_libraries(cave-server PRIVATE cave_server_lib)

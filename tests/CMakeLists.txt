@@ -1,5 +1,15 @@
 include(GoogleTest)
 
+# The layer checker (cmake/layer_check.cmake): it passes on this tree, and fails on a
+# fixture tree with forbidden includes, naming each of them.
+add_test(NAME layers.tree COMMAND ${CMAKE_COMMAND} -DCAVE_LAYERS_ROOT=${PROJECT_SOURCE_DIR}
+  -P ${PROJECT_SOURCE_DIR}/cmake/layer_check.cmake)
+add_test(NAME layers.fixture COMMAND ${CMAKE_COMMAND}
+  -DCHECKER=${PROJECT_SOURCE_DIR}/cmake/layer_check.cmake
+  -DFIXTURE=${CMAKE_CURRENT_SOURCE_DIR}/cmake/layer_fixture
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/layer_check_test.cmake)
+set_tests_properties(layers.tree layers.fixture PROPERTIES LABELS unit)
+
 # Unit tests of the generation core, mirroring common/.
 file(GLOB_RECURSE CAVE_COMMON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*_test.cpp)
 add_executable(cave_common_tests ${CAVE_COMMON_TESTS})

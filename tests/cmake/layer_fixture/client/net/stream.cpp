@@ -1,0 +1,3 @@
+#include <asio.hpp>
+#include "common/protocol/messages.h"
+#include "proto/frame_codec.h"

@@ -1,0 +1,2 @@
+#include <asio.hpp>  // forbidden: common/ never includes Asio
+#include <glm/vec3.hpp>

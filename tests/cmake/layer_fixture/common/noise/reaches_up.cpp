@@ -1,0 +1,2 @@
+#include "common/noise/prng.h"
+#include "common/world/world.h"  // forbidden: noise is below world
