@@ -1,9 +1,33 @@
 find_package(nlohmann_json CONFIG REQUIRED)
-add_library(cave_client_lib STATIC bitmap_font.cpp chunk_check.cpp cli_args.cpp
-  fetch_command.cpp generate_command.cpp health_command.cpp info_command.cpp latency_plot.cpp
-  load_client.cpp load_command.cpp model_command.cpp move_pattern.cpp net/handshake.cpp
-  net/stream_client.cpp replay_command.cpp replay_manifest.cpp view_region.cpp)
-target_link_libraries(cave_client_lib PUBLIC cave_common cave_proto spdlog::spdlog
+
+# Pictures: the software mesh renderer, the PNG writer and the bitmap font. Only the
+# client draws, so only the client links libpng.
+add_library(cave_render STATIC
+  render/bitmap_font.cpp
+  render/mesh_renderer.cpp
+  render/png_writer.cpp)
+target_link_libraries(cave_render PUBLIC cave_mesh cave_noise glm::glm PRIVATE PNG::PNG)
+add_dependencies(cave_render cave_layers)
+
+# The commands and the stream client. One source a line.
+add_library(cave_client_lib STATIC
+  chunk_check.cpp
+  cli_args.cpp
+  fetch_command.cpp
+  generate_command.cpp
+  health_command.cpp
+  info_command.cpp
+  latency_plot.cpp
+  load_client.cpp
+  load_command.cpp
+  model_command.cpp
+  move_pattern.cpp
+  net/handshake.cpp
+  net/stream_client.cpp
+  replay_command.cpp
+  replay_manifest.cpp
+  view_region.cpp)
+target_link_libraries(cave_client_lib PUBLIC cave_common cave_proto cave_render spdlog::spdlog
   nlohmann_json::nlohmann_json Threads::Threads)
 add_dependencies(cave_client_lib cave_layers)
 # Asio is used only inside net/*.cpp (its headers stay out of the library's interface).

@@ -19,12 +19,12 @@
 #include "client/cli_args.h"
 #include "client/net/handshake.h"
 #include "client/net/stream_client.h"
+#include "client/render/mesh_renderer.h"
+#include "client/render/png_writer.h"
 #include "common/chunk/chunk_encoding.h"
 #include "common/chunk/chunk_weld.h"
 #include "common/chunk/region.h"
 #include "common/mesh/mesh_writer.h"
-#include "common/render/mesh_renderer.h"
-#include "common/render/png_writer.h"
 
 namespace cave {
 namespace {

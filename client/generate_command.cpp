@@ -13,12 +13,12 @@
 #include <nlohmann/json.hpp>
 
 #include "client/cli_args.h"
+#include "client/render/mesh_renderer.h"
+#include "client/render/png_writer.h"
 #include "common/chunk/chunk_generator.h"
 #include "common/chunk/chunk_weld.h"
 #include "common/chunk/region.h"
 #include "common/mesh/mesh_writer.h"
-#include "common/render/mesh_renderer.h"
-#include "common/render/png_writer.h"
 #include "proto/world_spec_convert.h"
 
 namespace cave {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "client/bitmap_font.h"
+#include "client/render/bitmap_font.h"
 
 namespace cave {
 namespace {

@@ -1,8 +1,8 @@
 // A picture of request latency over a load run (`cave-client load --plot`): every
 // region-complete sample as a dot at (time the request was sent, latency), y on a log
 // scale with decade ticks, x in seconds, horizontal lines at p50, p90 and p99, a legend
-// and a title. Drawn into an Image (common/render/image.h) with the built-in font
-// (bitmap_font.h); the caller writes it with WritePng.
+// and a title. Drawn into an Image (client/render/image.h) with the built-in font
+// (client/render/bitmap_font.h); the caller writes it with WritePng.
 //
 // Thread safety: pure function.
 #pragma once
@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "client/load_client.h"
-#include "common/render/image.h"
+#include "client/render/image.h"
 
 namespace cave {
 

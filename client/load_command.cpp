@@ -17,8 +17,8 @@
 #include "client/latency_plot.h"
 #include "client/load_client.h"
 #include "client/net/stream_client.h"
+#include "client/render/png_writer.h"
 #include "common/noise/prng.h"
-#include "common/render/png_writer.h"
 
 namespace cave {
 namespace {

@@ -7,11 +7,11 @@
 #include <nlohmann/json.hpp>
 
 #include "client/cli_args.h"
+#include "client/render/mesh_renderer.h"
+#include "client/render/png_writer.h"
 #include "common/mesh/mesh_validation.h"
 #include "common/mesh/mesh_writer.h"
 #include "common/model/cave_model.h"
-#include "common/render/mesh_renderer.h"
-#include "common/render/png_writer.h"
 
 namespace cave {
 namespace {

@@ -30,7 +30,6 @@ cave_layer(common/chunk common/mesh common/octree common/surface common/world)
 cave_layer(common/protocol common/chunk)
 cave_layer(common/model common/distribution common/mesh common/noise common/octree
   common/speleothem common/surface)
-cave_layer(common/render common/mesh common/noise png)
 
 # Protobuf and its conversion to and from common/ types: the only place that sees *.pb.h.
 cave_layer(proto common protobuf)
@@ -39,6 +38,8 @@ cave_layer(proto common protobuf)
 cave_layer(server common proto asio)
 cave_layer(server/request_handler common proto server)
 
-# The client: Asio only in its stream client (client/net).
+# The client: Asio only in its stream client (client/net); libpng only in its pictures
+# (client/render, which knows meshes and nothing of the network).
 cave_layer(client common proto client)
 cave_layer(client/net common/protocol proto asio)
+cave_layer(client/render common/mesh common/noise png)

@@ -1,8 +1,9 @@
 # The generation core: plain data in, plain data out. One static library per folder,
 # cave_<folder>, linked to the libraries of exactly the folders that cmake/layers.cmake
-# lets it include; external libraries only where a folder uses them. GLM and the
-# standard library throughout; xxHash only in chunk/, libpng only in render/; never
-# Asio or protobuf. cave_common is every folder at once, for the layers above.
+# lets it include; external libraries only where a folder uses them: GLM and the
+# standard library throughout, xxHash only in chunk/; never Asio, protobuf or libpng
+# (pictures are drawn by the client, client/render). cave_common is every folder at
+# once, for the layers above.
 
 # cave_common_library(FOLDER SOURCES...): the library cave_FOLDER of common/FOLDER.
 function(cave_common_library folder)
@@ -77,11 +78,6 @@ cave_common_library(protocol
 cave_common_library(model
   model/cave_model.cpp
   model/distribution_function.cpp)
-
-cave_common_library(render
-  render/mesh_renderer.cpp
-  render/png_writer.cpp)
-target_link_libraries(cave_render PRIVATE PNG::PNG)
 
 get_property(CAVE_COMMON_LIBRARIES GLOBAL PROPERTY CAVE_COMMON_LIBRARIES)
 add_library(cave_common INTERFACE)

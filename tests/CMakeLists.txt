@@ -36,8 +36,18 @@ target_compile_definitions(cave_server_tests PRIVATE
   CAVE_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 gtest_discover_tests(cave_server_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
+# Unit tests of the client's pictures (client/render), no processes.
+file(GLOB_RECURSE CAVE_RENDER_TESTS CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/client/render/*_test.cpp)
+add_executable(cave_render_tests ${CAVE_RENDER_TESTS})
+target_link_libraries(cave_render_tests PRIVATE cave_render GTest::gtest GTest::gtest_main)
+target_compile_definitions(cave_render_tests PRIVATE
+  CAVE_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+gtest_discover_tests(cave_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
 # Integration tests run the real programs (cave-client, cave-server) as processes.
 file(GLOB_RECURSE CAVE_CLIENT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/client/*_test.cpp)
+list(FILTER CAVE_CLIENT_TESTS EXCLUDE REGEX "/client/render/")
 if(CAVE_CLIENT_TESTS)
   add_executable(cave_client_tests ${CAVE_CLIENT_TESTS})
   # cave_client_lib: the raw-protocol test clients use client/net/stream_client.h

@@ -1,13 +1,13 @@
-// The latency plot and its font (client/latency_plot.h, bitmap_font.h): the picture has
-// its size, dots where the samples are (and none without samples), percentile lines
-// in their colours, and text is drawn where asked.
+// The latency plot and its font (client/latency_plot.h, client/render/bitmap_font.h):
+// the picture has its size, dots where the samples are (and none without samples),
+// percentile lines in their colours, and text is drawn where asked.
 #include "client/latency_plot.h"
 
 #include <algorithm>
 
 #include <gtest/gtest.h>
 
-#include "client/bitmap_font.h"
+#include "client/render/bitmap_font.h"
 
 namespace cave {
 namespace {

@@ -1,4 +1,4 @@
-#include "common/render/png_writer.h"
+#include "client/render/png_writer.h"
 
 #include <filesystem>
 #include <fstream>

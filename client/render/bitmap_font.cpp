@@ -1,4 +1,4 @@
-#include "client/bitmap_font.h"
+#include "client/render/bitmap_font.h"
 
 #include <cassert>
 #include <cctype>

@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "common/render/image.h"
+#include "client/render/image.h"
 
 namespace cave {
 

@@ -36,8 +36,8 @@
 
 #include <glm/vec3.hpp>
 
+#include "client/render/image.h"
 #include "common/mesh/mesh.h"
-#include "common/render/image.h"
 
 namespace cave {
 

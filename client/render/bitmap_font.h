@@ -8,7 +8,7 @@
 
 #include <string>
 
-#include "common/render/image.h"
+#include "client/render/image.h"
 
 namespace cave {
 

@@ -1,4 +1,4 @@
-#include "common/render/mesh_renderer.h"
+#include "client/render/mesh_renderer.h"
 
 #include <algorithm>
 #include <cmath>
