@@ -1,11 +1,17 @@
 find_package(nlohmann_json CONFIG REQUIRED)
 
-# Pictures: the software mesh renderer, the PNG writer and the bitmap font. Only the
-# client draws, so only the client links libpng.
+# Pictures: the software mesh renderer (mesh_renderer.h, one file per stage), the PNG
+# writer and the bitmap font. Only the client draws, so only the client links libpng.
 add_library(cave_render STATIC
+  render/ambient_occlusion.cpp
   render/bitmap_font.cpp
+  render/cutaway_block.cpp
   render/mesh_renderer.cpp
-  render/png_writer.cpp)
+  render/png_writer.cpp
+  render/rasteriser.cpp
+  render/scene.cpp
+  render/shading.cpp
+  render/shadow_map.cpp)
 target_link_libraries(cave_render PUBLIC cave_mesh cave_noise glm::glm PRIVATE PNG::PNG)
 add_dependencies(cave_render cave_layers)
 
