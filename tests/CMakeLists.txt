@@ -56,6 +56,7 @@ if(CAVE_CLIENT_TESTS)
   target_compile_definitions(cave_client_tests PRIVATE
     CAVE_CLIENT_BIN="$<TARGET_FILE:cave-client>"
     CAVE_SERVER_BIN="$<TARGET_FILE:cave-server>"
+    CAVE_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
     CAVE_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
   add_dependencies(cave_client_tests cave-client cave-server)
   gtest_discover_tests(cave_client_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration)

@@ -14,8 +14,8 @@
 #include "tests/client/server_process.h"
 
 #ifndef CAVE_GOLDEN_DIR
-// tests/CMakeLists.txt gives cave_client_tests no CAVE_GOLDEN_DIR; tests/golden is next
-// to this file's directory (CMake compiles with absolute source paths).
+// tests/CMakeLists.txt defines CAVE_GOLDEN_DIR. Without it, tests/golden is next to this
+// file's directory, if __FILE__ is absolute (ccache with a base_dir makes it relative).
 #define CAVE_GOLDEN_DIR \
   (std::filesystem::path(__FILE__).parent_path().parent_path() / "golden").string()
 #endif
