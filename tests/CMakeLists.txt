@@ -1,5 +1,15 @@
 include(GoogleTest)
 
+# The layer checker (cmake/layer_check.cmake): it passes on this tree, and fails on a
+# fixture tree with forbidden includes, naming each of them.
+add_test(NAME layers.tree COMMAND ${CMAKE_COMMAND} -DCAVE_LAYERS_ROOT=${PROJECT_SOURCE_DIR}
+  -P ${PROJECT_SOURCE_DIR}/cmake/layer_check.cmake)
+add_test(NAME layers.fixture COMMAND ${CMAKE_COMMAND}
+  -DCHECKER=${PROJECT_SOURCE_DIR}/cmake/layer_check.cmake
+  -DFIXTURE=${CMAKE_CURRENT_SOURCE_DIR}/cmake/layer_fixture
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/layer_check_test.cmake)
+set_tests_properties(layers.tree layers.fixture PROPERTIES LABELS unit)
+
 # Unit tests of the generation core, mirroring common/.
 file(GLOB_RECURSE CAVE_COMMON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*_test.cpp)
 add_executable(cave_common_tests ${CAVE_COMMON_TESTS})
@@ -26,8 +36,18 @@ target_compile_definitions(cave_server_tests PRIVATE
   CAVE_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 gtest_discover_tests(cave_server_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
+# Unit tests of the client's pictures (client/render), no processes.
+file(GLOB_RECURSE CAVE_RENDER_TESTS CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/client/render/*_test.cpp)
+add_executable(cave_render_tests ${CAVE_RENDER_TESTS})
+target_link_libraries(cave_render_tests PRIVATE cave_render GTest::gtest GTest::gtest_main)
+target_compile_definitions(cave_render_tests PRIVATE
+  CAVE_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+gtest_discover_tests(cave_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
 # Integration tests run the real programs (cave-client, cave-server) as processes.
 file(GLOB_RECURSE CAVE_CLIENT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/client/*_test.cpp)
+list(FILTER CAVE_CLIENT_TESTS EXCLUDE REGEX "/client/render/")
 if(CAVE_CLIENT_TESTS)
   add_executable(cave_client_tests ${CAVE_CLIENT_TESTS})
   # cave_client_lib: the raw-protocol test clients use client/net/stream_client.h
