@@ -5,3 +5,5 @@ foreach(src ${CAVE_BENCH_SOURCES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE cave_common benchmark::benchmark benchmark::benchmark_main)
 endforeach()
+# The start-up benchmark loads the embedded default world through the protobuf layer.
+target_link_libraries(world_bench PRIVATE cave_proto)
