@@ -1,7 +1,9 @@
 #include "common/world/world.h"
 
+#include <atomic>
 #include <cassert>
 #include <cmath>
+#include <mutex>
 #include <utility>
 
 #include <glm/common.hpp>
@@ -60,6 +62,24 @@ std::unique_ptr<SpeleothemField> ChamberField(const WorldSpec& spec, const World
 
 }  // namespace
 
+// One slot per primitive. `ready` is the lock-free fast path: null until the field is
+// built, then (release-stored after the build) the field. `once` makes the build
+// single-flight: concurrent first callers block in std::call_once until the one that
+// runs it has finished, and call_once's own synchronisation makes `field` visible to
+// them.
+struct World::LazyFields {
+  struct Slot {
+    std::once_flag once;
+    std::atomic<const SpeleothemField*> ready{nullptr};
+    std::unique_ptr<SpeleothemField> field;
+  };
+  explicit LazyFields(size_t n) : slots(std::make_unique<Slot[]>(n)) {}
+
+  std::unique_ptr<Slot[]> slots;
+  std::atomic<size_t> built{0};
+};
+
+World::World() = default;
 World::World(World&&) noexcept = default;
 World& World::operator=(World&&) noexcept = default;
 World::~World() = default;
@@ -104,12 +124,7 @@ std::optional<World> World::Build(const WorldSpec& spec, std::string* error) {
     }
   }
 
-  w.speleothems_.resize(w.primitives_.size());
-  if (spec.speleothems) {
-    for (size_t i = 0; i < w.primitives_.size(); ++i) {
-      if (w.primitives_[i].chamber) w.speleothems_[i] = ChamberField(spec, w.primitives_[i]);
-    }
-  }
+  w.speleothems_ = std::make_unique<LazyFields>(w.primitives_.size());
   return w;
 }
 
@@ -118,8 +133,20 @@ void World::PrimitivesNear(const Aabb& box, std::vector<uint32_t>* out) const {
 }
 
 const SpeleothemField* World::Speleothems(uint32_t i) const {
-  assert(i < speleothems_.size());
-  return speleothems_[i].get();
+  assert(i < primitives_.size());
+  if (!spec_.speleothems || !primitives_[i].chamber) return nullptr;
+  LazyFields::Slot& slot = speleothems_->slots[i];
+  if (const SpeleothemField* f = slot.ready.load(std::memory_order_acquire)) return f;
+  std::call_once(slot.once, [&] {
+    slot.field = ChamberField(spec_, primitives_[i]);
+    speleothems_->built.fetch_add(1, std::memory_order_relaxed);
+    slot.ready.store(slot.field.get(), std::memory_order_release);
+  });
+  return slot.field.get();
+}
+
+size_t World::SpeleothemFieldsBuilt() const {
+  return speleothems_->built.load(std::memory_order_relaxed);
 }
 
 }  // namespace cave

@@ -1,10 +1,16 @@
 #include "common/world/world.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <latch>
+#include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
+#include <glm/common.hpp>
 
+#include "common/chunk/chunk_generator.h"
 #include "common/speleothem/speleothem_field.h"
 #include "common/world/cave_layout.h"
 #include "tests/common/world/world_test_util.h"
@@ -148,6 +154,120 @@ TEST(WorldTest, SpeleothemWallFollowsTheChamberCore) {
     }
   }
   EXPECT_GT(checked, 50);
+}
+
+TEST(WorldTest, SpeleothemFieldsAreBuiltOnFirstUseAndKept) {
+  std::string error;
+  std::optional<World> world = World::Build(testing::DefaultLayoutWorld(), &error);
+  ASSERT_TRUE(world) << error;
+  EXPECT_EQ(world->SpeleothemFieldsBuilt(), 0u);
+  uint32_t chamber = 0, passage = 0;
+  while (!world->primitives()[chamber].chamber) ++chamber;
+  while (world->primitives()[passage].chamber) ++passage;
+  EXPECT_EQ(world->Speleothems(passage), nullptr);
+  EXPECT_EQ(world->SpeleothemFieldsBuilt(), 0u);
+  const SpeleothemField* field = world->Speleothems(chamber);
+  ASSERT_NE(field, nullptr);
+  EXPECT_EQ(world->SpeleothemFieldsBuilt(), 1u);
+  EXPECT_EQ(world->Speleothems(chamber), field);
+  EXPECT_EQ(world->SpeleothemFieldsBuilt(), 1u);
+  // A moved world keeps its fields where they were.
+  const World moved = std::move(*world);
+  EXPECT_EQ(moved.Speleothems(chamber), field);
+  EXPECT_EQ(moved.SpeleothemFieldsBuilt(), 1u);
+}
+
+// The stalactites of a field and its column crossings under each stalactite's centre,
+// as bit patterns.
+std::vector<uint64_t> FieldBits(const SpeleothemField& f) {
+  std::vector<uint64_t> out;
+  for (const Stalactite& s : f.stalactites()) {
+    const int x = static_cast<int>(std::floor(s.centre.x));
+    const int z = static_cast<int>(std::floor(s.centre.y));
+    for (double v : {s.centre.x, s.centre.y, s.radius, s.scale, f.Height(x, z), f.Ceiling(x, z),
+                     f.Floor(x, z), f.CeilingAnchor(x, z), f.FloorAnchor(x, z)}) {
+      out.push_back(std::bit_cast<uint64_t>(v));
+    }
+  }
+  return out;
+}
+
+TEST(WorldTest, ManyThreadsAskingAtOnceBuildEachFieldOnce) {
+  std::string error;
+  const std::optional<World> sequential = World::Build(testing::DefaultLayoutWorld(), &error);
+  const std::optional<World> world = World::Build(testing::DefaultLayoutWorld(), &error);
+  ASSERT_TRUE(sequential && world) << error;
+  const uint32_t n = static_cast<uint32_t>(world->primitives().size());
+  // Half the threads walk the primitives up, half down, all released at once: every
+  // field is asked for by several threads at about the same time.
+  constexpr int kThreads = 8;
+  std::vector<std::vector<const SpeleothemField*>> seen(kThreads);
+  std::latch start(kThreads);
+  std::vector<std::thread> pool;
+  for (int t = 0; t < kThreads; ++t) {
+    pool.emplace_back([&, t] {
+      seen[t].resize(n);
+      start.arrive_and_wait();
+      for (uint32_t k = 0; k < n; ++k) {
+        const uint32_t i = t % 2 == 0 ? k : n - 1 - k;
+        seen[t][i] = world->Speleothems(i);
+      }
+    });
+  }
+  for (std::thread& th : pool) th.join();
+  size_t chambers = 0;
+  for (uint32_t i = 0; i < n; ++i) {
+    chambers += world->primitives()[i].chamber;
+    for (int t = 0; t < kThreads; ++t) ASSERT_EQ(seen[t][i], seen[0][i]) << i;
+    ASSERT_EQ(seen[0][i] != nullptr, world->primitives()[i].chamber) << i;
+    if (seen[0][i]) {
+      ASSERT_EQ(FieldBits(*seen[0][i]), FieldBits(*sequential->Speleothems(i))) << i;
+    }
+  }
+  EXPECT_GE(chambers, 300u);
+  EXPECT_EQ(world->SpeleothemFieldsBuilt(), chambers);
+}
+
+TEST(WorldTest, ChunksFromManyThreadsOnAFreshWorldEqualSequentialOnes) {
+  // The 3 x 2 x 3 chunks around the spawn of the default world: all of them need the
+  // spawn chamber's field, which none has built yet when the threads start.
+  std::string error;
+  const std::optional<World> fresh = World::Build(testing::DefaultLayoutWorld(), &error);
+  const std::optional<World> reference = World::Build(testing::DefaultLayoutWorld(), &error);
+  ASSERT_TRUE(fresh && reference) << error;
+  const int s = fresh->spec().chunk_size;
+  const ChunkKey c =
+      ChunkOfVoxel(glm::ivec3(glm::floor(fresh->spawn() / fresh->spec().voxel_size)), s);
+  std::vector<ChunkKey> keys;
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 0; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) keys.push_back({c.x + dx, c.y + dy, c.z + dz});
+
+  const WorldField reference_field(*reference);
+  std::vector<uint64_t> want;
+  size_t with_surface = 0;
+  for (const ChunkKey& k : keys) {
+    const GeneratedChunk chunk = GenerateChunk(reference_field, k);
+    want.push_back(chunk.hash);
+    with_surface += !chunk.mesh.empty();
+  }
+  EXPECT_GE(with_surface, 6u);
+
+  constexpr size_t kThreads = 6;
+  const WorldField field(*fresh);
+  std::vector<uint64_t> got(keys.size());
+  std::latch start(kThreads);
+  std::vector<std::thread> pool;
+  for (size_t t = 0; t < kThreads; ++t) {
+    pool.emplace_back([&, t] {
+      start.arrive_and_wait();
+      for (size_t i = t; i < keys.size(); i += kThreads)
+        got[i] = GenerateChunk(field, keys[i]).hash;
+    });
+  }
+  for (std::thread& th : pool) th.join();
+  for (size_t i = 0; i < keys.size(); ++i) EXPECT_EQ(got[i], want[i]) << keys[i].ToString();
+  EXPECT_EQ(fresh->SpeleothemFieldsBuilt(), reference->SpeleothemFieldsBuilt());
 }
 
 }  // namespace
