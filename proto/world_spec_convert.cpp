@@ -12,8 +12,6 @@
 #include <google/protobuf/text_format.h>
 #include <glm/geometric.hpp>
 
-#include "common/noise/prng.h"
-
 namespace cave {
 namespace {
 
@@ -54,8 +52,10 @@ bool ShapeFromProto(const pb::Primitive& p, Shape* shape, std::string* error) {
       return true;
     case pb::Primitive::kCylinder: {
       const pb::Cylinder& c = p.cylinder();
-      Cylinder cylinder{FromProto(c.center()), glm::dvec3(0.0, 1.0, 0.0), c.half_length(),
-                        c.radius()};
+      Cylinder cylinder;  // absent, the axis keeps the domain default (0, 1, 0)
+      cylinder.center = FromProto(c.center());
+      cylinder.half_length = c.half_length();
+      cylinder.radius = c.radius();
       if (c.has_axis() && !UnitAxis(FromProto(c.axis()), &cylinder.axis)) {
         return Fail(error, "cylinder axis must be finite and non-zero");
       }
@@ -103,7 +103,7 @@ void ShapeToProto(const Shape& shape, pb::Primitive* out) {
   std::visit(Visitor{out}, shape);
 }
 
-bool NoiseFromProto(const pb::Noise& n, uint64_t world_seed, NoiseParams* out, std::string* error) {
+bool NoiseFromProto(const pb::Noise& n, WorldNoise* out, std::string* error) {
   switch (n.kind()) {
     case pb::NOISE_KIND_UNSPECIFIED:
     case pb::NOISE_KIND_PERLIN:
@@ -117,7 +117,7 @@ bool NoiseFromProto(const pb::Noise& n, uint64_t world_seed, NoiseParams* out, s
   }
   if (n.has_frequency()) out->frequency = n.frequency();
   if (n.has_octaves()) out->octaves = n.octaves();
-  out->seed = n.has_seed() ? n.seed() : world_seed;
+  if (n.has_seed()) out->seed = n.seed();
   return true;
 }
 
@@ -194,8 +194,7 @@ std::optional<WorldSpec> WorldSpecFromProto(const pb::WorldSpec& p, std::string*
   if (p.has_seed()) s.seed = p.seed();
   if (p.has_voxel_size()) s.voxel_size = p.voxel_size();
   if (p.has_chunk_size()) s.chunk_size = p.chunk_size();
-  s.noise.seed = s.seed;
-  if (p.has_noise() && !NoiseFromProto(p.noise(), s.seed, &s.noise, error)) return std::nullopt;
+  if (p.has_noise() && !NoiseFromProto(p.noise(), &s.noise, error)) return std::nullopt;
   if (p.has_bias()) s.bias = p.bias();
   if (p.has_cleanup_extent()) s.cleanup_extent = p.cleanup_extent();
   if (p.has_smooth_iterations()) s.smooth_iterations = p.smooth_iterations();
@@ -212,7 +211,6 @@ std::optional<WorldSpec> WorldSpecFromProto(const pb::WorldSpec& p, std::string*
       params.families.push_back({f.count(), f.min_radius(), f.max_radius(), f.scale()});
     }
     if (sp.has_ratio()) params.ratio = sp.ratio();
-    params.seed = s.seed;
     s.speleothems = params;
   }
   if (static_cast<size_t>(p.primitives_size()) > kMaxWorldPrimitives) {
@@ -230,7 +228,7 @@ std::optional<WorldSpec> WorldSpecFromProto(const pb::WorldSpec& p, std::string*
     }
     if (pp.has_core()) prim.core = pp.core();
     prim.chamber = pp.chamber();
-    prim.seed = pp.has_seed() ? pp.seed() : HashCombine(s.seed, static_cast<uint64_t>(i));
+    if (pp.has_seed()) prim.seed = pp.seed();
     s.primitives.push_back(prim);
   }
   if (p.has_layout()) LayoutFromProto(p.layout(), &s.layout);
@@ -253,7 +251,7 @@ pb::WorldSpec WorldSpecToProto(const WorldSpec& s) {
                                                       : pb::NOISE_KIND_PERLIN);
   noise->set_frequency(s.noise.frequency);
   noise->set_octaves(s.noise.octaves);
-  if (s.noise.seed != s.seed) noise->set_seed(s.noise.seed);
+  if (s.noise.seed) noise->set_seed(*s.noise.seed);
   p.set_bias(s.bias);
   p.set_cleanup_extent(s.cleanup_extent);
   p.set_smooth_iterations(s.smooth_iterations);
@@ -274,7 +272,7 @@ pb::WorldSpec WorldSpecToProto(const WorldSpec& s) {
     ShapeToProto(prim.shape, pp);
     pp->set_core(prim.core);
     pp->set_chamber(prim.chamber);
-    pp->set_seed(prim.seed);
+    if (prim.seed) pp->set_seed(*prim.seed);
   }
   LayoutToProto(s.layout, p.mutable_layout());
   if (s.spawn) ToProto(*s.spawn, p.mutable_spawn());

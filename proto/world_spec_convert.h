@@ -22,18 +22,20 @@ namespace cave {
 // memory and parse time for hostile input).
 inline constexpr size_t kMaxWorldFileBytes = size_t{4} << 20;
 
-// The domain spec of `proto`, with defaults for absent optional fields (world.proto):
-// the noise seed defaults to the world seed, a primitive's seed to HashCombine(world
-// seed, its index), a cylinder's axis to (0, 1, 0) and is normalised (unless already of
-// unit length to 1e-12, so that specs round-trip bit for bit); speleothems.seed is set
-// to the world seed (World gives each chamber its own). std::nullopt with *error (if
-// non-null) for a primitive without a shape, an unknown noise kind, a zero or
-// non-finite cylinder axis, or a spec that fails CheckWorldSpec.
+// The domain spec of `proto`, field by field: an absent optional field leaves the
+// domain default of WorldSpec (whose values world.proto documents), and absent seeds
+// stay unset for ResolveDefaults (world_spec.h) to derive. The one conversion beyond
+// copying: a cylinder's axis of any finite non-zero length is normalised (unless already
+// of unit length to 1e-12, so that specs round-trip bit for bit); absent, it is
+// (0, 1, 0). speleothems.seed is left at its default (the file form has no such field;
+// chambers use their own seeds). std::nullopt with *error (if non-null) for a primitive
+// without a shape, an unknown noise kind, a zero or non-finite cylinder axis, or a spec
+// that fails CheckWorldSpec.
 std::optional<WorldSpec> WorldSpecFromProto(const pb::WorldSpec& proto, std::string* error);
 
-// The protobuf form of `spec`, every field written explicitly (the noise seed only if it
-// differs from the world seed), so that WorldSpecFromProto(WorldSpecToProto(s)) == s for
-// any s that passes CheckWorldSpec and whose speleothems.seed is its seed.
+// The protobuf form of `spec`, every field written explicitly (the optional seeds only
+// if set), so that WorldSpecFromProto(WorldSpecToProto(s)) == s for any s that passes
+// CheckWorldSpec and whose speleothems.seed is SpeleothemParams' default.
 pb::WorldSpec WorldSpecToProto(const WorldSpec& spec);
 
 // Parses the text format of pb::WorldSpec (google::protobuf::TextFormat) and converts it.

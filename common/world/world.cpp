@@ -54,7 +54,8 @@ std::unique_ptr<SpeleothemField> ChamberField(const WorldSpec& spec, const World
   const Aabb b = BoundsOf(foundation.shapes.front());
   const glm::ivec3 lo(glm::floor(b.lo)), hi(glm::ceil(b.hi));
   SpeleothemParams params = *spec.speleothems;
-  params.seed = p.seed;
+  assert(p.seed.has_value());  // resolved (World::Build) or generated
+  params.seed = *p.seed;
   return std::make_unique<SpeleothemField>(params, foundation, CoreWallLevel(spec.bias, p.core),
                                            glm::ivec2(lo.x, lo.z), glm::ivec2(hi.x, hi.z), lo.y,
                                            hi.y);
@@ -90,8 +91,8 @@ std::optional<World> World::Build(const WorldSpec& spec, std::string* error) {
     return std::nullopt;
   }
   World w;
-  w.spec_ = spec;
-  w.primitives_ = spec.primitives;
+  w.spec_ = ResolveDefaults(spec);
+  w.primitives_ = w.spec_.primitives;
   if (spec.layout.enabled) {
     std::vector<WorldPrimitive> generated = GenerateLayout(spec.layout, spec.seed);
     w.primitives_.insert(w.primitives_.end(), generated.begin(), generated.end());

@@ -32,15 +32,17 @@ struct Aabb {
 
 class World {
  public:
-  // Compiles `spec`; std::nullopt with *error if CheckWorldSpec fails.
+  // Compiles ResolveDefaults(spec); std::nullopt with *error if CheckWorldSpec fails.
   static std::optional<World> Build(const WorldSpec& spec, std::string* error);
 
   World(World&&) noexcept;
   World& operator=(World&&) noexcept;
   ~World();
 
+  // The spec, resolved: every optional seed is set.
   const WorldSpec& spec() const { return spec_; }
-  // Explicit primitives first, then generated ones, in a fixed order.
+  // Explicit primitives first, then generated ones, in a fixed order; every one has a
+  // seed.
   const std::vector<WorldPrimitive>& primitives() const { return primitives_; }
   // Union of the primitives' bounds (metres); outside it everything is stone.
   const Aabb& bounds() const { return bounds_; }

@@ -6,6 +6,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "common/noise/prng.h"
 #include "common/world/cave_layout.h"
 
 namespace cave {
@@ -140,6 +141,16 @@ std::optional<std::string> CheckWorldSpec(const WorldSpec& spec) {
     return "spawn must be finite and within 1e6 m of the origin";
   }
   return std::nullopt;
+}
+
+WorldSpec ResolveDefaults(WorldSpec spec) {
+  if (!spec.noise.seed) spec.noise.seed = spec.seed;
+  for (size_t i = 0; i < spec.primitives.size(); ++i) {
+    WorldPrimitive& p = spec.primitives[i];
+    if (!p.seed) p.seed = HashCombine(spec.seed, static_cast<uint64_t>(i));
+  }
+  if (spec.speleothems) spec.speleothems->seed = spec.seed;
+  return spec;
 }
 
 }  // namespace cave

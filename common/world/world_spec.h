@@ -37,7 +37,9 @@ struct WorldPrimitive {
   double core = 0.0;
   // Chambers grow speleothems from their own seed; passages and shafts do not.
   bool chamber = false;
-  uint64_t seed = 0;  // the primitive's own seed (derived from the world seed if generated)
+  // The primitive's own seed. Unset: derived from the world seed (ResolveDefaults);
+  // generated primitives always have one (cave_layout.h).
+  std::optional<uint64_t> seed = std::nullopt;
 };
 
 // Parameters of the layout generated from the seed: chambers on several levels joined
@@ -49,25 +51,38 @@ struct LayoutSpec {
   int chambers_per_level = 80;
   double chamber_radius_min = 8.0, chamber_radius_max = 22.0;  // metres
   double tunnel_radius_min = 2.0, tunnel_radius_max = 3.5;     // metres
-  double tunnel_winding = 0.35;  // lateral wander of tunnel midpoints, fraction of length
+  double tunnel_winding = 0.35;        // lateral wander of tunnel midpoints, fraction of length
   int extra_connections_percent = 25;  // loops beyond the spanning tree
   int shafts_per_level = 6;            // vertical shafts joining a level to the next
 };
 
+// The parameters of the world's FractalNoise (NoiseParams), with the seed optional.
+struct WorldNoise {
+  NoiseKind kind = NoiseKind::kPerlin;
+  std::optional<uint64_t> seed = std::nullopt;  // unset: the world seed (ResolveDefaults)
+  double frequency = 0.08;                      // periods per metre
+  int octaves = 4;
+};
+
+// A world as written: fields left unset (the optional seeds) take defaults that depend on
+// other fields, filled in by ResolveDefaults. World::Build resolves the spec it is given,
+// so a spec means the same chunks whether it was read from a file or built in code.
 struct WorldSpec {
   std::string name = "unnamed";
   uint64_t seed = 1;
   double voxel_size = 0.5;  // metres per voxel edge
   int chunk_size = 32;      // voxels per chunk side, a power of two in [8, 128]
-  // Noise sampled at the world position in metres; frequency in periods per metre.
-  NoiseParams noise{NoiseKind::kPerlin, 1, 0.08, 4};
+  // Noise sampled at the world position in metres.
+  WorldNoise noise;
   double bias = 0.3;
   // Cleanup extent H (DESIGN.md): 6-connected components whose bounding box is under H
   // voxels on every axis are flipped, stone first, then air.
   int cleanup_extent = 8;
   int smooth_iterations = 2;
   double lambda = 0.5;
-  // Speleothem families and ratio; every chamber gets its own seed. Empty: none.
+  // Speleothem families and ratio; every chamber draws its formations from its own
+  // seed, so speleothems->seed is not used (ResolveDefaults sets it to the world seed).
+  // Empty: none.
   std::optional<SpeleothemParams> speleothems;
   std::vector<WorldPrimitive> primitives;  // explicit primitives
   LayoutSpec layout;                       // generated primitives, if enabled
@@ -101,7 +116,17 @@ inline constexpr size_t kMaxWorldNameLength = 128;
 //    the layout's bound (MaxLayoutPrimitives); with speleothems, the chambers' footprints
 //    (bounded likewise for the layout) hold at most kMaxSpeleothemCells voxel columns;
 //  - spawn, if set, finite and within 1e6 m of the origin.
-// NaN fails every check.
+// NaN fails every check. Unset seeds are fine: the check holds for a spec exactly when it
+// holds for ResolveDefaults(spec).
 std::optional<std::string> CheckWorldSpec(const WorldSpec& spec);
+
+// `spec` with every default that depends on other fields filled in; fields already set
+// are kept, so resolving twice changes nothing. These rules decide chunk bytes:
+//  - noise.seed: the world seed;
+//  - primitives[i].seed: HashCombine(seed, i) (common/noise/prng.h), i the primitive's
+//    index among the explicit primitives;
+//  - speleothems->seed (if speleothems are set): the world seed.
+// Pure; no precondition (CheckWorldSpec is not required).
+WorldSpec ResolveDefaults(WorldSpec spec);
 
 }  // namespace cave

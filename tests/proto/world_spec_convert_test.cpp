@@ -31,7 +31,6 @@ WorldSpec Everything() {
   SpeleothemParams params;
   params.families = {{10, 1.5, 2.5, 3.0}, {0, 2.0, 2.0, 0.5}};
   params.ratio = 2.25;
-  params.seed = s.seed;
   s.speleothems = params;
   s.primitives = {
       {Sphere{glm::dvec3(1.0, -2.0, 3.5), 10.0 / 3.0}, 0.5, true, 11},
@@ -40,6 +39,7 @@ WorldSpec Everything() {
       {Cylinder{glm::dvec3(7.0), glm::normalize(glm::dvec3(1.0, 2.0, 3.0)), 8.0, 1.5}, 0.3, false,
        14},
       {Capsule{glm::dvec3(0.0), glm::dvec3(10.0, -1.0, 2.0), 2.5}, 0.1, false, 0},
+      {Sphere{glm::dvec3(-9.0), 2.0}, 0.0, true, std::nullopt},  // seed left to ResolveDefaults
   };
   s.layout.enabled = true;
   s.layout.extent = {500.0, 100.0, 400.0};
@@ -83,21 +83,25 @@ TEST(WorldSpecConvertTest, RoundTripsEveryField) {
   EXPECT_EQ(SpecBits(*wire), SpecBits(spec));
 }
 
-TEST(WorldSpecConvertTest, AbsentFieldsTakeTheirDefaults) {
+TEST(WorldSpecConvertTest, AbsentFieldsTakeTheDomainDefaultsAndSeedsStayUnset) {
   std::string error;
   const std::optional<WorldSpec> s = ParseWorldSpecText(
       "seed: 5\nprimitives { sphere { radius: 4 } chamber: true }\n"
-      "primitives { cylinder { half_length: 2 radius: 1 } }\n",
+      "primitives { cylinder { half_length: 2 radius: 1 } seed: 0 }\n",
       &error);
   ASSERT_TRUE(s) << error;
   WorldSpec want;
   want.seed = 5;
-  want.noise.seed = 5;
-  want.primitives = {{Sphere{glm::dvec3(0.0), 4.0}, 0.0, true, HashCombine(5, 0)},
-                     {Cylinder{glm::dvec3(0.0), glm::dvec3(0.0, 1.0, 0.0), 2.0, 1.0}, 0.0, false,
-                      HashCombine(5, 1)}};
+  want.primitives = {
+      {Sphere{glm::dvec3(0.0), 4.0}, 0.0, true, std::nullopt},
+      {Cylinder{glm::dvec3(0.0), glm::dvec3(0.0, 1.0, 0.0), 2.0, 1.0}, 0.0, false, 0}};
   EXPECT_EQ(s->name, "unnamed");
   EXPECT_EQ(SpecBits(*s), SpecBits(want));
+  // What World::Build then compiles (world_spec.h has the rules; tested in common/).
+  const WorldSpec resolved = ResolveDefaults(*s);
+  EXPECT_EQ(resolved.noise.seed, std::optional<uint64_t>(5));
+  EXPECT_EQ(resolved.primitives[0].seed, std::optional<uint64_t>(HashCombine(5, 0)));
+  EXPECT_EQ(resolved.primitives[1].seed, std::optional<uint64_t>(0));
 }
 
 TEST(WorldSpecConvertTest, LayoutMessageEnablesTheLayoutWithDefaults) {

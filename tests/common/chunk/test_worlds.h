@@ -16,7 +16,7 @@ inline WorldSpec TwoChamberSpec(uint64_t seed = 5) {
   s.seed = seed;
   s.voxel_size = 0.5;
   s.chunk_size = 16;
-  s.noise = NoiseParams{NoiseKind::kPerlin, seed, 0.15, 3};
+  s.noise = WorldNoise{NoiseKind::kPerlin, seed, 0.15, 3};
   s.bias = 0.3;
   s.cleanup_extent = 6;
   s.smooth_iterations = 2;
@@ -43,7 +43,7 @@ inline WorldSpec ThesisSphereSpec(int n, double model_frequency, int octaves, ui
   s.seed = seed;
   s.voxel_size = 1.0;
   s.chunk_size = chunk_size;
-  s.noise = NoiseParams{NoiseKind::kPerlin, seed, model_frequency / n, octaves};
+  s.noise = WorldNoise{NoiseKind::kPerlin, seed, model_frequency / n, octaves};
   s.bias = 0.05;
   s.cleanup_extent = cleanup_extent;
   s.smooth_iterations = smooth_iterations;

@@ -120,7 +120,10 @@ TEST(CaveLayoutTest, SameSeedSameBitsOtherSeedDiffers) {
 TEST(CaveLayoutTest, SeedsAreDistinct) {
   const std::vector<WorldPrimitive> prims = GenerateLayout(DefaultLayout(), 1);
   std::set<uint64_t> seeds;
-  for (const WorldPrimitive& p : prims) seeds.insert(p.seed);
+  for (const WorldPrimitive& p : prims) {
+    ASSERT_TRUE(p.seed);
+    seeds.insert(*p.seed);
+  }
   EXPECT_EQ(seeds.size(), prims.size());
 }
 

@@ -1,9 +1,11 @@
 #include "common/world/world_spec.h"
 
 #include <limits>
+#include <optional>
 
 #include <gtest/gtest.h>
 
+#include "common/noise/prng.h"
 #include "tests/common/world/world_test_util.h"
 
 namespace cave {
@@ -108,6 +110,54 @@ TEST(WorldSpecTest, RejectsAbsurdCounts) {
             std::string::npos);
   EXPECT_NE(
       Problem([](WorldSpec& s) { s.speleothems->ratio = 0.5; }, testing::DefaultLayoutWorld()), "");
+}
+
+// Three explicit primitives, none with a seed, and speleothems: every derived default
+// unset.
+WorldSpec Unresolved() {
+  WorldSpec spec;
+  spec.seed = 0xC0FFEE;
+  spec.primitives = {{Sphere{glm::dvec3(0.0), 10.0}, 0.5, true},
+                     {Capsule{glm::dvec3(0.0), glm::dvec3(20.0, 0.0, 0.0), 2.0}, 0.3, false},
+                     {Sphere{glm::dvec3(20.0, 0.0, 0.0), 8.0}, 0.5, true}};
+  spec.speleothems = SpeleothemParams{{{5, 1.5, 3.0, 1.0}}, 1.5, 1};
+  return spec;
+}
+
+TEST(WorldSpecTest, ResolveDefaultsDerivesUnsetSeedsFromTheWorldSeed) {
+  const WorldSpec spec = Unresolved();
+  const WorldSpec r = ResolveDefaults(spec);
+  EXPECT_EQ(r.noise.seed, std::optional<uint64_t>(0xC0FFEE));
+  ASSERT_EQ(r.primitives.size(), 3u);
+  for (uint64_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(r.primitives[i].seed, std::optional<uint64_t>(HashCombine(0xC0FFEE, i))) << i;
+  }
+  ASSERT_TRUE(r.speleothems);
+  EXPECT_EQ(r.speleothems->seed, 0xC0FFEEu);
+  // Nothing else changes.
+  WorldSpec unseeded = r;
+  unseeded.noise.seed.reset();
+  for (WorldPrimitive& p : unseeded.primitives) p.seed.reset();
+  unseeded.speleothems->seed = 1;
+  EXPECT_EQ(testing::SpecBits(unseeded), testing::SpecBits(spec));
+  EXPECT_EQ(r.name, spec.name);
+  // Another world seed, other seeds.
+  WorldSpec other = spec;
+  other.seed += 1;
+  EXPECT_NE(ResolveDefaults(other).primitives[0].seed, r.primitives[0].seed);
+  EXPECT_NE(ResolveDefaults(other).noise.seed, r.noise.seed);
+}
+
+TEST(WorldSpecTest, ResolveDefaultsKeepsSetSeedsAndIsIdempotent) {
+  WorldSpec spec = Unresolved();
+  spec.noise.seed = 99;
+  spec.primitives[1].seed = 0;  // zero is a seed like any other, not "unset"
+  const WorldSpec r = ResolveDefaults(spec);
+  EXPECT_EQ(r.noise.seed, std::optional<uint64_t>(99));
+  EXPECT_EQ(r.primitives[0].seed, std::optional<uint64_t>(HashCombine(0xC0FFEE, 0)));
+  EXPECT_EQ(r.primitives[1].seed, std::optional<uint64_t>(0));
+  EXPECT_EQ(r.primitives[2].seed, std::optional<uint64_t>(HashCombine(0xC0FFEE, 2)));
+  EXPECT_EQ(testing::SpecBits(ResolveDefaults(r)), testing::SpecBits(r));
 }
 
 }  // namespace

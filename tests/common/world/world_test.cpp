@@ -11,6 +11,7 @@
 #include <glm/common.hpp>
 
 #include "common/chunk/chunk_generator.h"
+#include "common/noise/prng.h"
 #include "common/speleothem/speleothem_field.h"
 #include "common/world/cave_layout.h"
 #include "tests/common/world/world_test_util.h"
@@ -190,6 +191,31 @@ std::vector<uint64_t> FieldBits(const SpeleothemField& f) {
     }
   }
   return out;
+}
+
+TEST(WorldTest, BuildResolvesTheSpec) {
+  // An explicit chamber without a seed grows the formations of the seed ResolveDefaults
+  // gives it, and the world's spec and primitives carry the resolved seeds.
+  WorldSpec spec;
+  spec.seed = 21;
+  spec.primitives.push_back({Sphere{glm::dvec3(0.0), 10.0}, 0.5, true});
+  SpeleothemParams params;
+  params.families = {{30, 1.5, 3.0, 1.0}};
+  spec.speleothems = params;
+  WorldSpec seeded = spec;
+  seeded.primitives[0].seed = HashCombine(21, 0);
+  WorldSpec other = spec;
+  other.primitives[0].seed = HashCombine(21, 1);
+  std::string error;
+  const std::optional<World> world = World::Build(spec, &error);
+  const std::optional<World> seeded_world = World::Build(seeded, &error);
+  const std::optional<World> other_world = World::Build(other, &error);
+  ASSERT_TRUE(world && seeded_world && other_world) << error;
+  EXPECT_EQ(testing::SpecBits(world->spec()), testing::SpecBits(ResolveDefaults(spec)));
+  EXPECT_EQ(world->primitives()[0].seed, std::optional<uint64_t>(HashCombine(21, 0)));
+  ASSERT_NE(world->Speleothems(0), nullptr);
+  EXPECT_EQ(FieldBits(*world->Speleothems(0)), FieldBits(*seeded_world->Speleothems(0)));
+  EXPECT_NE(FieldBits(*world->Speleothems(0)), FieldBits(*other_world->Speleothems(0)));
 }
 
 TEST(WorldTest, ManyThreadsAskingAtOnceBuildEachFieldOnce) {

@@ -5,11 +5,11 @@
 
 #include <bit>
 #include <cstdint>
+#include <optional>
 #include <type_traits>
 #include <variant>
 #include <vector>
 
-#include "common/speleothem/speleothem_params.h"
 #include "common/world/world_spec.h"
 
 namespace cave::testing {
@@ -19,6 +19,11 @@ inline void AppendBits(double v, std::vector<uint64_t>* out) {
 }
 inline void AppendBits(const glm::dvec3& v, std::vector<uint64_t>* out) {
   for (int i = 0; i < 3; ++i) AppendBits(v[i], out);
+}
+// Whether the seed is set, then its value (0 if unset).
+inline void AppendBits(const std::optional<uint64_t>& seed, std::vector<uint64_t>* out) {
+  out->push_back(seed.has_value());
+  out->push_back(seed.value_or(0));
 }
 
 // Shape kind, every number of the shape, core, chamber flag and seed.
@@ -50,7 +55,7 @@ inline std::vector<uint64_t> PrimitiveBits(const WorldPrimitive& p) {
       p.shape);
   AppendBits(p.core, &out);
   out.push_back(p.chamber ? 1 : 0);
-  out.push_back(p.seed);
+  AppendBits(p.seed, &out);
   return out;
 }
 
@@ -69,7 +74,7 @@ inline std::vector<uint64_t> SpecBits(const WorldSpec& s) {
   AppendBits(s.voxel_size, &out);
   out.push_back(static_cast<uint64_t>(s.chunk_size));
   out.push_back(static_cast<uint64_t>(s.noise.kind));
-  out.push_back(s.noise.seed);
+  AppendBits(s.noise.seed, &out);
   AppendBits(s.noise.frequency, &out);
   out.push_back(static_cast<uint64_t>(s.noise.octaves));
   AppendBits(s.bias, &out);
@@ -115,7 +120,6 @@ inline WorldSpec DefaultLayoutWorld() {
   SpeleothemParams params;
   params.families = {{7, 2.4, 6.0, 1.6}, {20, 1.5, 3.0, 4.5}, {12, 1.5, 2.5, 8.0}};
   params.ratio = 1.5;
-  params.seed = spec.seed;
   spec.speleothems = params;
   return spec;
 }
