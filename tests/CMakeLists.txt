@@ -1,9 +1,15 @@
 include(GoogleTest)
 
+# The embedded default world for the tests of common/ (default_world_spec.h): only this
+# loader links the protobuf layer, so the tests themselves cannot include it.
+add_library(cave_test_default_world STATIC common/world/default_world_spec.cpp)
+target_link_libraries(cave_test_default_world PUBLIC cave_common PRIVATE cave_proto)
+
 # Unit tests of the generation core, mirroring common/.
 file(GLOB_RECURSE CAVE_COMMON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*_test.cpp)
 add_executable(cave_common_tests ${CAVE_COMMON_TESTS})
-target_link_libraries(cave_common_tests PRIVATE cave_common GTest::gtest GTest::gtest_main)
+target_link_libraries(cave_common_tests PRIVATE cave_common cave_test_default_world GTest::gtest
+  GTest::gtest_main)
 target_compile_definitions(cave_common_tests PRIVATE
   CAVE_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
   CAVE_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")

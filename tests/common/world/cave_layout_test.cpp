@@ -10,6 +10,7 @@
 #include <glm/common.hpp>
 
 #include "common/world/primitive_index.h"
+#include "tests/common/world/default_world_spec.h"
 #include "tests/common/world/world_test_util.h"
 
 namespace cave {
@@ -17,10 +18,9 @@ namespace {
 
 using testing::PrimitivesBits;
 
+// The layout of the embedded default world.
 LayoutSpec DefaultLayout() {
-  LayoutSpec layout;
-  layout.enabled = true;
-  return layout;
+  return testing::DefaultWorldSpec().layout;
 }
 
 Aabb BoundsOf(const WorldPrimitive& p) {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "common/noise/prng.h"
+#include "tests/common/world/default_world_spec.h"
 #include "tests/common/world/world_test_util.h"
 
 namespace cave {
@@ -29,7 +30,7 @@ std::string Problem(Edit edit, WorldSpec spec = OneSphere()) {
 
 TEST(WorldSpecTest, GoodSpecsPass) {
   EXPECT_FALSE(CheckWorldSpec(OneSphere()));
-  EXPECT_FALSE(CheckWorldSpec(testing::DefaultLayoutWorld()));
+  EXPECT_FALSE(CheckWorldSpec(testing::DefaultWorldSpec()));
   WorldSpec all_kinds = OneSphere();
   all_kinds.primitives.push_back(
       {Ellipsoid{glm::dvec3(5.0), glm::dvec3(1.0, 2.0, 3.0)}, 0.0, false, 2});
@@ -105,11 +106,11 @@ TEST(WorldSpecTest, RejectsAbsurdCounts) {
             }).find("too many primitives"),
             std::string::npos);
   // Speleothems over chambers a thousand voxels across.
-  EXPECT_NE(Problem([](WorldSpec& s) { s.voxel_size = 0.02; }, testing::DefaultLayoutWorld())
+  EXPECT_NE(Problem([](WorldSpec& s) { s.voxel_size = 0.02; }, testing::DefaultWorldSpec())
                 .find("speleothem"),
             std::string::npos);
-  EXPECT_NE(
-      Problem([](WorldSpec& s) { s.speleothems->ratio = 0.5; }, testing::DefaultLayoutWorld()), "");
+  EXPECT_NE(Problem([](WorldSpec& s) { s.speleothems->ratio = 0.5; }, testing::DefaultWorldSpec()),
+            "");
 }
 
 // Three explicit primitives, none with a seed, and speleothems: every derived default
@@ -158,6 +159,15 @@ TEST(WorldSpecTest, ResolveDefaultsKeepsSetSeedsAndIsIdempotent) {
   EXPECT_EQ(r.primitives[1].seed, std::optional<uint64_t>(0));
   EXPECT_EQ(r.primitives[2].seed, std::optional<uint64_t>(HashCombine(0xC0FFEE, 2)));
   EXPECT_EQ(testing::SpecBits(ResolveDefaults(r)), testing::SpecBits(r));
+}
+
+TEST(WorldSpecTest, ResolveDefaultsOfTheDefaultWorld) {
+  // The embedded default world writes the world seed only: its noise seed derives.
+  const WorldSpec& spec = testing::DefaultWorldSpec();
+  EXPECT_FALSE(spec.noise.seed);
+  const WorldSpec r = ResolveDefaults(spec);
+  EXPECT_EQ(r.noise.seed, std::optional<uint64_t>(spec.seed));
+  EXPECT_FALSE(CheckWorldSpec(r));
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include "common/noise/prng.h"
 #include "common/speleothem/speleothem_field.h"
 #include "common/world/cave_layout.h"
+#include "tests/common/world/default_world_spec.h"
 #include "tests/common/world/world_test_util.h"
 
 namespace cave {
@@ -23,7 +24,7 @@ namespace {
 const World& DefaultWorld() {
   static const World world = [] {
     std::string error;
-    std::optional<World> w = World::Build(testing::DefaultLayoutWorld(), &error);
+    std::optional<World> w = World::Build(testing::DefaultWorldSpec(), &error);
     EXPECT_TRUE(w) << error;
     return std::move(*w);
   }();
@@ -37,7 +38,7 @@ Aabb BoundsOf(const Shape& shape) {
 }
 
 TEST(WorldTest, BuildRejectsABadSpec) {
-  WorldSpec spec = testing::DefaultLayoutWorld();
+  WorldSpec spec = testing::DefaultWorldSpec();
   spec.voxel_size = -1.0;
   std::string error;
   EXPECT_FALSE(World::Build(spec, &error));
@@ -45,7 +46,7 @@ TEST(WorldTest, BuildRejectsABadSpec) {
 }
 
 TEST(WorldTest, DefaultWorldHoldsExplicitThenGeneratedPrimitives) {
-  WorldSpec spec = testing::DefaultLayoutWorld();
+  WorldSpec spec = testing::DefaultWorldSpec();
   spec.speleothems.reset();
   spec.primitives.push_back({Box{glm::dvec3(0.0, 200.0, 0.0), glm::dvec3(5.0)}, 0.0, false, 9});
   std::string error;
@@ -159,7 +160,7 @@ TEST(WorldTest, SpeleothemWallFollowsTheChamberCore) {
 
 TEST(WorldTest, SpeleothemFieldsAreBuiltOnFirstUseAndKept) {
   std::string error;
-  std::optional<World> world = World::Build(testing::DefaultLayoutWorld(), &error);
+  std::optional<World> world = World::Build(testing::DefaultWorldSpec(), &error);
   ASSERT_TRUE(world) << error;
   EXPECT_EQ(world->SpeleothemFieldsBuilt(), 0u);
   uint32_t chamber = 0, passage = 0;
@@ -220,8 +221,8 @@ TEST(WorldTest, BuildResolvesTheSpec) {
 
 TEST(WorldTest, ManyThreadsAskingAtOnceBuildEachFieldOnce) {
   std::string error;
-  const std::optional<World> sequential = World::Build(testing::DefaultLayoutWorld(), &error);
-  const std::optional<World> world = World::Build(testing::DefaultLayoutWorld(), &error);
+  const std::optional<World> sequential = World::Build(testing::DefaultWorldSpec(), &error);
+  const std::optional<World> world = World::Build(testing::DefaultWorldSpec(), &error);
   ASSERT_TRUE(sequential && world) << error;
   const uint32_t n = static_cast<uint32_t>(world->primitives().size());
   // Half the threads walk the primitives up, half down, all released at once: every
@@ -258,8 +259,8 @@ TEST(WorldTest, ChunksFromManyThreadsOnAFreshWorldEqualSequentialOnes) {
   // The 3 x 2 x 3 chunks around the spawn of the default world: all of them need the
   // spawn chamber's field, which none has built yet when the threads start.
   std::string error;
-  const std::optional<World> fresh = World::Build(testing::DefaultLayoutWorld(), &error);
-  const std::optional<World> reference = World::Build(testing::DefaultLayoutWorld(), &error);
+  const std::optional<World> fresh = World::Build(testing::DefaultWorldSpec(), &error);
+  const std::optional<World> reference = World::Build(testing::DefaultWorldSpec(), &error);
   ASSERT_TRUE(fresh && reference) << error;
   const int s = fresh->spec().chunk_size;
   const ChunkKey c =

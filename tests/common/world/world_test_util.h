@@ -1,6 +1,5 @@
 // Helpers shared by the world tests (and tests/proto): a world spec or primitive as the
-// bit patterns of all its numbers, so that "equal" means bit for bit, and the spec of
-// the generated default world in code.
+// bit patterns of all its numbers, so that "equal" means bit for bit.
 #pragma once
 
 #include <bit>
@@ -109,19 +108,6 @@ inline std::vector<uint64_t> SpecBits(const WorldSpec& s) {
   out.push_back(s.spawn.has_value());
   if (s.spawn) AppendBits(*s.spawn, &out);
   return out;
-}
-
-// The generated world of proto/default_world.textproto, written in code (the layout
-// defaults of LayoutSpec are the default world's): tests of common/ cannot read protobuf.
-inline WorldSpec DefaultLayoutWorld() {
-  WorldSpec spec;
-  spec.name = "default";
-  spec.layout.enabled = true;
-  SpeleothemParams params;
-  params.families = {{7, 2.4, 6.0, 1.6}, {20, 1.5, 3.0, 4.5}, {12, 1.5, 2.5, 8.0}};
-  params.ratio = 1.5;
-  spec.speleothems = params;
-  return spec;
 }
 
 }  // namespace cave::testing
