@@ -57,6 +57,22 @@ void BM_BuildDefaultWorld(benchmark::State& state) {
 }
 BENCHMARK(BM_BuildDefaultWorld)->Unit(benchmark::kMillisecond);
 
+// Build, then every chamber's speleothem field (built lazily on first use): the work
+// that World::Build did up front when it built them all eagerly.
+void BM_BuildDefaultWorldAndEveryField(benchmark::State& state) {
+  const WorldSpec spec = DefaultSpec();
+  size_t fields = 0;
+  for (auto _ : state) {
+    const World world = MustBuild(spec);
+    for (uint32_t i = 0; i < world.primitives().size(); ++i) {
+      benchmark::DoNotOptimize(world.Speleothems(i));
+    }
+    fields = world.SpeleothemFieldsBuilt();
+  }
+  state.counters["fields"] = static_cast<double>(fields);
+}
+BENCHMARK(BM_BuildDefaultWorldAndEveryField)->Unit(benchmark::kMillisecond);
+
 // Build, then the chunk holding the spawn point: the time to a user's first chunk.
 void BM_BuildAndSpawnChunk(benchmark::State& state) {
   const WorldSpec spec = DefaultSpec();
