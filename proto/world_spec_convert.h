@@ -24,13 +24,14 @@ inline constexpr size_t kMaxWorldFileBytes = size_t{4} << 20;
 
 // The domain spec of `proto`, field by field: an absent optional field leaves the
 // domain default of WorldSpec (whose values world.proto documents), and absent seeds
-// stay unset for ResolveDefaults (world_spec.h) to derive. The one conversion beyond
-// copying: a cylinder's axis of any finite non-zero length is normalised (unless already
-// of unit length to 1e-12, so that specs round-trip bit for bit); absent, it is
-// (0, 1, 0). speleothems.seed is left at its default (the file form has no such field;
-// chambers use their own seeds). std::nullopt with *error (if non-null) for a primitive
-// without a shape, an unknown noise kind, a zero or non-finite cylinder axis, or a spec
-// that fails CheckWorldSpec.
+// stay unset for ResolveDefaults (world_spec.h) to derive. Beyond copying, only what
+// the file form itself means: a present layout message enables the layout unless it
+// says `enabled: false`, and a cylinder's axis of any finite non-zero length is
+// normalised (unless already of unit length to 1e-12, so that specs round-trip bit for
+// bit); absent, it is (0, 1, 0). speleothems.seed is left at its default (the file form
+// has no such field; chambers use their own seeds). std::nullopt with *error (if
+// non-null) for a primitive without a shape, an unknown noise kind, a zero or
+// non-finite cylinder axis, or a spec that fails CheckWorldSpec.
 std::optional<WorldSpec> WorldSpecFromProto(const pb::WorldSpec& proto, std::string* error);
 
 // The protobuf form of `spec`, every field written explicitly (the optional seeds only

@@ -121,11 +121,13 @@ inline constexpr size_t kMaxWorldNameLength = 128;
 std::optional<std::string> CheckWorldSpec(const WorldSpec& spec);
 
 // `spec` with every default that depends on other fields filled in; fields already set
-// are kept, so resolving twice changes nothing. These rules decide chunk bytes:
+// are kept, so resolving twice changes nothing. The rules (they decide chunk bytes, so
+// changing one needs a new kGeneratorVersion):
 //  - noise.seed: the world seed;
 //  - primitives[i].seed: HashCombine(seed, i) (common/noise/prng.h), i the primitive's
-//    index among the explicit primitives;
-//  - speleothems->seed (if speleothems are set): the world seed.
+//    index among the explicit primitives.
+// Also speleothems->seed (if speleothems are set) becomes the world seed, so that every
+// resolved spec has one value there; chunks do not depend on it.
 // Pure; no precondition (CheckWorldSpec is not required).
 WorldSpec ResolveDefaults(WorldSpec spec);
 
