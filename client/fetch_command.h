@@ -1,5 +1,5 @@
 // `cave-client fetch`: stream a region of the world from a cave-server, check every
-// chunk, weld and validate the region and write it (issue "Streaming", item 3).
+// chunk, weld and validate the region and write it; exits non-zero if anything fails.
 //
 //   cave-client fetch --server HOST:PORT (--box X0 Y0 Z0 X1 Y1 Z1 | --sphere X Y Z R)
 //                     [--out FILE.ply] [--png FILE] [--stats FILE.json] [--timeout S]

@@ -1,5 +1,5 @@
 // `cave-client generate`: generate every chunk of the world that meets a box, offline,
-// weld them, validate the seams and write one mesh (issue "The chunked world", item 4).
+// weld them, validate the seams and write one mesh.
 #pragma once
 
 namespace cave {

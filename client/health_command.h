@@ -1,5 +1,5 @@
 // `cave-client health`: the server's health answer, as the cluster's probes ask it
-// (issue 6, item 3; docker/README.md shows where it is used).
+// (docker/README.md shows where it is used).
 //
 //   cave-client health --server HOST:PORT [--timeout-ms 2000]
 //

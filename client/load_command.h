@@ -1,5 +1,5 @@
 // `cave-client load`: many simulated game clients against one server (or a balancer),
-// every chunk validated (issue "Load testing, deterministic replay, cluster", item 1).
+// every chunk validated.
 //
 //   cave-client load --server HOST:PORT --clients N --duration S
 //                    [--pattern walk|random|hotspot] [--seed S] [--radius R]

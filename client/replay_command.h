@@ -1,5 +1,4 @@
-// `cave-client record` and `cave-client replay`: deterministic-seed replay tests
-// (issue "Load testing, deterministic replay, cluster", item 2).
+// `cave-client record` and `cave-client replay`: deterministic-seed replay tests.
 //
 //   cave-client record --server HOST:PORT [--pattern walk|random|hotspot] [--seed S]
 //                      [--clients 1] [--requests K] [--radius R] --manifest FILE

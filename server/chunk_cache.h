@@ -1,7 +1,7 @@
 // The shared cache of encoded chunks: least recently used entries are evicted to keep
 // the bytes under a budget, and generation is single-flight: while one thread
 // generates a chunk, every other Get of that key joins it instead of generating again
-// (issue 5: two clients asking for one chunk cause one generation).
+// (two clients asking for one chunk cause one generation).
 //
 // Chunks are immutable and handed out as shared_ptr<const CachedChunk>: eviction never
 // invalidates a chunk that a session is still sending.

@@ -1,5 +1,5 @@
-// cave-server: streams the chunks of a cave world to clients over TCP (issue 5; the
-// protocol is proto/cave/protocol.proto).
+// cave-server: streams the chunks of a cave world to clients over TCP (the protocol is
+// proto/cave/protocol.proto).
 //
 //   cave-server [--world default|FILE] [--host 127.0.0.1] [--port 7777] [--threads N]
 //               [--cache-mb M] [--config FILE] [--log-level LEVEL]

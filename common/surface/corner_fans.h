@@ -1,5 +1,5 @@
 // Which surface sheets meet at a lattice point: the local rule that makes the voxel
-// boundary a 2-manifold (the thesis does not treat this; see issue "Surface", item 5).
+// boundary a 2-manifold (the thesis does not treat this case).
 //
 // Around lattice point p lie eight voxels, p - 1 + o for offsets o in {0,1}^3; their
 // materials form an 8-bit configuration (bit ox | oy << 1 | oz << 2 set = stone). The

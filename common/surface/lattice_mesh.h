@@ -6,7 +6,7 @@
 // are the per-air-side midpoints of an alternating edge (c names the air voxel).
 // Vertices are sorted by (key, copy), so a vertex's index is canonical: the same
 // surface always gets the same numbering, and neighbours summed in index order are
-// summed in lattice-key order (issue "Surface", item 3).
+// summed in lattice-key order (determinism of the smoothing, DESIGN.md).
 #pragma once
 
 #include <compare>

@@ -1,5 +1,5 @@
-// Model generation by depth (issue "Foundation") and the chapter 4 stages per triangle
-// (issue "Surface"): patching (boundary mesh with T-junction search and splitting),
+// Model generation by depth (thesis chapter 3) and the chapter 4 stages per triangle:
+// patching (boundary mesh with T-junction search and splitting),
 // Laplacian smoothing and vertex normals. Run:
 //   build/release/bin/model_bench --benchmark_min_time=1
 #include <benchmark/benchmark.h>

@@ -1,4 +1,4 @@
-// Bad input against the real cave-server (issue "Streaming", must prove: each bad input
+// Bad input against the real cave-server: each bad input
 // gets its defined answer, never disturbs the server, and after each one a well-formed
 // client still gets a valid region). Each test sends one kind of bad input on its own
 // connection, reads the answer (an Error with its code; the connection closed when the

@@ -1,9 +1,9 @@
 // `cave-client fetch` against a scripted fake server in the test process: the client's
 // checks must catch a server that sends a wrong hash, a chunk under the wrong key, too
-// few chunks, or nothing at all (issue "Streaming", item 3: exits non-zero when
-// anything fails). The fake speaks the real protocol (proto/frame_codec.h,
-// proto/protocol_convert.h) over a plain POSIX socket on 127.0.0.1 and sends empty
-// chunks (no surface), which are cheap and still carry the canonical encoding.
+// few chunks, or nothing at all (fetch exits non-zero when anything fails). The fake speaks the
+// real protocol (proto/frame_codec.h, proto/protocol_convert.h) over a plain POSIX socket on
+// 127.0.0.1 and sends empty chunks (no surface), which are cheap and still carry the canonical
+// encoding.
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>

@@ -1,6 +1,6 @@
-// `cave-client fetch` against the real cave-server (issue "Streaming", must prove: a
-// fetched region equals the offline `generate`; two overlapping clients at once share
-// the generation; held chunks are skipped; failures exit non-zero).
+// `cave-client fetch` against the real cave-server: a fetched region equals the offline
+// `generate`; two overlapping clients at once share the generation; held chunks are
+// skipped; failures exit non-zero.
 #include <algorithm>
 #include <cstdio>
 #include <iterator>

@@ -1,7 +1,6 @@
-// `cave-client load` against the real cave-server (issue "Load testing, deterministic
-// replay, cluster", item 1): a short run of a few clients per pattern reports what the
-// issue asks for with no validation failure and every connection held; --plot writes a
-// PNG; clients that cannot connect make the run fail.
+// `cave-client load` against the real cave-server: a short run of a few clients per
+// pattern reports throughput, latency and how every request ended, with no validation failure and
+// every connection held; --plot writes a PNG; clients that cannot connect make the run fail.
 #include <signal.h>
 
 #include <cstdio>

@@ -1,8 +1,7 @@
-// `cave-client record` / `replay` against the real cave-server (issue "Load testing,
-// deterministic replay, cluster", item 2): the golden manifest of the default world
-// replays against a fresh server; recording the same walk again gives the same
-// manifest; a manifest with one changed hash, a missing chunk or another generator
-// version fails, naming the request and the chunk.
+// `cave-client record` / `replay` against the real cave-server: the golden manifest of the default
+// world replays against a fresh server; recording the same walk again gives the same manifest; a
+// manifest with one changed hash, a missing chunk or another generator version fails, naming the
+// request and the chunk.
 #include <fstream>
 #include <string>
 #include <vector>

@@ -1,4 +1,4 @@
-// A bounded soak (issue "Load testing, deterministic replay, cluster", item 4): 64
+// A bounded soak: 64
 // walking clients against a server with a small cache for CAVE_SOAK_SECONDS (default
 // 20 s; 8 s under AddressSanitizer, which is several times slower), then: no chunk
 // failed validation, every client held its connection, the server's resident memory

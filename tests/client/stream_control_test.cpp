@@ -1,6 +1,6 @@
-// Flow control against the real cave-server (issue "Streaming", must prove: cancel
-// mid-stream; a client vanishing mid-stream; a slow reader held at its cap while
-// another client streams at full speed), driven by raw-protocol clients.
+// Flow control against the real cave-server: cancel mid-stream; a client vanishing
+// mid-stream; a slow reader held at its cap while another client streams at full speed;
+// driven by raw-protocol clients.
 #include <fstream>
 #include <string>
 #include <thread>

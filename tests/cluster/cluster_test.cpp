@@ -1,4 +1,4 @@
-// The cluster on loopback (issue 6, item 3): scripts/cluster-local.sh runs three
+// The cluster on loopback: scripts/cluster-local.sh runs three
 // cave-server replicas behind Debian's haproxy, configured from docker/haproxy.cfg, and
 // the real cave-client fetches through it. Proves that the balancer serves the same
 // chunk hashes as one replica and as offline generation, that fetches survive a replica

@@ -1,7 +1,6 @@
-// Golden hashes of fixed chunks of the embedded default world (issue "The chunked
-// world", must prove). A change in any chunk's bytes must be deliberate: bump
-// kGeneratorVersion (common/world/world_spec.h) and regenerate, as tests/golden/README.md
-// says.
+// Golden hashes of fixed chunks of the embedded default world. A change in any chunk's bytes must
+// be deliberate: bump kGeneratorVersion (common/world/world_spec.h) and regenerate, as
+// tests/golden/README.md says.
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>

@@ -1,4 +1,4 @@
-// The chunked world's contracts (issue "The chunked world", must prove): order
+// The chunked world's contracts (DESIGN.md, Contracts): order
 // independence, equivalence with the single model, seamlessness.
 #include "common/chunk/chunk_generator.h"
 

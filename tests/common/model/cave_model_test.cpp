@@ -1,4 +1,4 @@
-// The corpus of issue "Surface": seeds x sphere and box x depths 5-7 x lambda in
+// The surface corpus: seeds x sphere and box x depths 5-7 x lambda in
 // {0.25, 0.5, 1} x with and without stalactites: closed, oriented, conforming
 // 2-manifolds whose normals face the air.
 #include "common/model/cave_model.h"
