@@ -3,7 +3,10 @@
 // chunk source and output faked (chunks arrive at once; tests/server/handler_fakes.h).
 // Any crash, sanitizer report, failed assertion or leak is a finding; the checks below
 // add the handler's own promises: every message it sends serialises and parses back,
-// and after a shutdown it is closed with nothing left in flight.
+// and after a shutdown it is closed with nothing left in flight. And server and client
+// must agree: every request the handler accepts gets the client's RegionReceiver
+// (client/region_receiver.h, built by the same chunk-set rule), which must accept every
+// chunk, RegionComplete and Error the handler sends for it, with no violation.
 //
 // Input layout: byte 0 is control (bit 0: send a valid Hello first, so the fuzzer
 // reaches the request rules at once; bits 1-6: the stream is fed in pieces of 1 + that
@@ -21,6 +24,9 @@
 
 #include <google/protobuf/stubs/logging.h>
 
+#include <map>
+
+#include "client/region_receiver.h"
 #include "common/protocol/messages.h"
 #include "proto/frame_codec.h"
 #include "proto/protocol_convert.h"
@@ -63,25 +69,73 @@ void Check(bool ok, const char* what) {
   }
 }
 
-// Every sent message must round-trip through the wire form.
-void CheckSent(const cave::testing::FakeOutput& out, size_t* checked) {
+// The client's receivers of the requests the handler accepted, by id.
+using Receivers = std::map<uint32_t, cave::RegionReceiver>;
+
+// Every sent message must round-trip through the wire form, and what belongs to a
+// request must satisfy that request's receiver.
+void CheckSent(const cave::testing::FakeOutput& out, size_t* checked, Receivers* receivers) {
   for (; *checked < out.sent.size(); ++*checked) {
+    const p::ServerMessage& m = out.sent[*checked];
     std::string error;
-    const std::string bytes = cave::SerializeServerMessage(out.sent[*checked]);
+    const std::string bytes = cave::SerializeServerMessage(m);
     const auto back = cave::ParseServerMessage(bytes, &error);
     Check(back.has_value(), "a sent message does not parse back");
-    Check(back->index() == out.sent[*checked].index(), "a sent message changed kind");
+    Check(back->index() == m.index(), "a sent message changed kind");
+    cave::RegionReceiver::Outcome o;
+    uint32_t id = 0;
+    if (const auto* chunk = std::get_if<p::ChunkData>(&m)) {
+      id = chunk->request_id;
+      auto it = receivers->find(id);
+      Check(it != receivers->end(), "a chunk for a request that is not open");
+      o = it->second.OnChunk(*chunk);
+    } else if (const auto* done = std::get_if<p::RegionComplete>(&m)) {
+      id = done->request_id;
+      auto it = receivers->find(id);
+      Check(it != receivers->end(), "a RegionComplete for a request that is not open");
+      o = it->second.OnComplete(*done);
+    } else if (const auto* e = std::get_if<p::Error>(&m)) {
+      auto it = receivers->find(e->request_id);
+      if (it == receivers->end()) continue;
+      id = e->request_id;
+      o = it->second.OnError(*e);
+    } else {
+      continue;
+    }
+    if (o.violation()) {
+      std::fprintf(stderr, "request_fuzz: the client's receiver says: %s\n", o.message.c_str());
+      std::abort();
+    }
+    if (receivers->at(id).ended()) receivers->erase(id);
   }
+}
+
+// After the handler took a RegionRequest: a receiver for it if the handler accepted it
+// (sent no request-scoped Error about it). The shared rule must accept it too.
+void TrackRequest(const p::RegionRequest& request, const p::WorldInfo& world,
+                  const cave::ServerConfig& config, const cave::testing::FakeOutput& out,
+                  size_t first_new, Receivers* receivers) {
+  for (size_t i = first_new; i < out.sent.size(); ++i) {
+    const auto* e = std::get_if<p::Error>(&out.sent[i]);
+    if (e && e->request_id == request.request_id) return;  // refused (or a duplicate id)
+  }
+  std::string error;
+  auto receiver =
+      cave::RegionReceiver::Create(request, world, config.max_chunks_per_request, &error);
+  if (!receiver) {
+    std::fprintf(stderr, "request_fuzz: the server accepted what the client refuses: %s\n",
+                 error.c_str());
+    std::abort();
+  }
+  receivers->insert_or_assign(request.request_id, std::move(*receiver));
 }
 
 // The chunk source's jobs arrive at once, with a hash that depends on the key only (so
 // that held lists can match).
 void CompleteJobs(cave::testing::FakeSource* source, cave::testing::FakeStrand* strand) {
   while (!source->jobs.empty()) {
-    const cave::ChunkKey k = source->jobs[0].key;
-    source->Complete(0, static_cast<uint64_t>(k.x) * 73856093u ^
-                            static_cast<uint64_t>(k.y) * 19349663u ^
-                            static_cast<uint64_t>(k.z) * 83492791u);
+    // Real empty chunks: their hash depends on the key only, so held lists can match.
+    source->CompleteValid(0, 32, 0);
   }
   strand->Run();
 }
@@ -105,8 +159,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   cave::testing::FakeSource source;
   cave::testing::FakeOutput out;
   cave::testing::FakeStrand strand;
-  cave::RequestHandler handler(config, FuzzWorld(config), 1, &source, &out, strand.poster(),
-                               nullptr);
+  const p::WorldInfo world = FuzzWorld(config);
+  cave::RequestHandler handler(config, world, 1, &source, &out, strand.poster(), nullptr);
+  Receivers receivers;
   cave::FrameDecoder decoder(config.max_frame_bytes);
   size_t checked = 0;
   if (control & 1) handler.OnMessage(p::Hello{});
@@ -123,7 +178,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         case cave::FrameDecoder::Status::kFrame: {
           std::string error;
           if (auto message = cave::ParseClientMessage(payload, &error)) {
+            const size_t first_new = out.sent.size();
             handler.OnMessage(*message);
+            if (const auto* r = std::get_if<p::RegionRequest>(&*message)) {
+              TrackRequest(*r, world, config, out, first_new, &receivers);
+            }
           } else {
             handler.OnBadMessage(error);
           }
@@ -142,7 +201,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         handler.OnSendProgress();
       }
       CompleteJobs(&source, &strand);
-      CheckSent(out, &checked);
+      CheckSent(out, &checked, &receivers);
     }
   }
   out.queued = 0;
@@ -150,9 +209,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   CompleteJobs(&source, &strand);
   handler.BeginShutdown();
   CompleteJobs(&source, &strand);
-  CheckSent(out, &checked);
+  CheckSent(out, &checked, &receivers);
   Check(handler.closed(), "not closed after shutdown");
   Check(!handler.busy(), "work left after shutdown");
   Check(out.closed, "output not closed after shutdown");
+  Check(receivers.empty(), "a request the handler accepted never ended");
   return 0;
 }

@@ -10,6 +10,7 @@
 #include <variant>
 #include <vector>
 
+#include "common/chunk/chunk_encoding.h"
 #include "common/protocol/messages.h"
 #include "server/chunk_job.h"
 #include "server/request_handler.h"
@@ -38,6 +39,21 @@ class FakeSource : public ChunkSource {
     auto chunk = std::make_shared<CachedChunk>();
     chunk->hash = hash;
     chunk->bytes = "chunk " + job.key.ToString();
+    job.done(chunk);
+  }
+
+  // Completes job i with a real (empty) chunk: the canonical encoding of a mesh without
+  // triangles for the job's key, and its true hash, as a client's checks expect.
+  void CompleteValid(size_t i, int chunk_size, uint32_t generator_version) {
+    ChunkJob job = std::move(jobs.at(i));
+    jobs.erase(jobs.begin() + static_cast<std::ptrdiff_t>(i));
+    ChunkMesh mesh;
+    mesh.key = job.key;
+    mesh.chunk_size = chunk_size;
+    auto chunk = std::make_shared<CachedChunk>();
+    chunk->bytes = EncodeChunk(mesh, generator_version);
+    chunk->hash = HashBytes(chunk->bytes);
+    chunk->empty = true;
     job.done(chunk);
   }
 
