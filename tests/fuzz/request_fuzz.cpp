@@ -95,6 +95,10 @@ void CheckSent(const cave::testing::FakeOutput& out, size_t* checked, Receivers*
       Check(it != receivers->end(), "a RegionComplete for a request that is not open");
       o = it->second.OnComplete(*done);
     } else if (const auto* e = std::get_if<p::Error>(&m)) {
+      if (e->fatal) {
+        receivers->clear();  // the connection ends, and with it every request
+        continue;
+      }
       auto it = receivers->find(e->request_id);
       if (it == receivers->end()) continue;
       id = e->request_id;
@@ -117,7 +121,8 @@ void TrackRequest(const p::RegionRequest& request, const p::WorldInfo& world,
                   size_t first_new, Receivers* receivers) {
   for (size_t i = first_new; i < out.sent.size(); ++i) {
     const auto* e = std::get_if<p::Error>(&out.sent[i]);
-    if (e && e->request_id == request.request_id) return;  // refused (or a duplicate id)
+    // Refused (or a duplicate id), or the connection ended (e.g. no Hello yet).
+    if (e && (e->request_id == request.request_id || e->fatal)) return;
   }
   std::string error;
   auto receiver =
