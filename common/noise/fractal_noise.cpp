@@ -67,4 +67,13 @@ double FractalNoise::Sample(const glm::dvec3& p) const {
   return std::clamp((sum / amplitude_sum_ + 1.0) * 0.5, 0.0, 1.0);
 }
 
+const glm::dvec3& FractalNoise::offset(int octave) const {
+  assert(octave >= 0 && octave < kMaxOctaves);
+  return offsets_[static_cast<size_t>(octave)];
+}
+
+const LatticeHash& FractalNoise::hash() const {
+  return std::visit([](const auto& base) -> const LatticeHash& { return base.hash(); }, base_);
+}
+
 }  // namespace cave

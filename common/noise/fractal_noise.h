@@ -61,6 +61,13 @@ class FractalNoise {
 
   const NoiseParams& params() const { return params_; }
 
+  // The pieces of Sample() the batch kernel (noise_batch.h) replays: octave i's lattice
+  // shift (i in [0, 16), asserted), the amplitude sum Sample() divides by, and the base
+  // noise's permutation (valid as long as this object).
+  const glm::dvec3& offset(int octave) const;
+  double amplitude_sum() const { return amplitude_sum_; }
+  const LatticeHash& hash() const;
+
  private:
   NoiseParams params_;
   std::variant<PerlinNoise, SimplexNoise> base_;

@@ -8,6 +8,7 @@
 // Consequence: both noises are periodic with period 256 lattice units along each axis.
 //
 // Thread safety: immutable after construction; read from any number of threads.
+// kEdgeGradients is a constant.
 #pragma once
 
 #include <array>
@@ -15,6 +16,19 @@
 #include <cstdint>
 
 namespace cave {
+
+// The gradients both noises pick with the hash: entries 0..11 are the midpoints of the
+// 12 cube edges (Gustavson's grad3, simplex noise takes hash % 12); entries 12..15
+// repeat four of them (Perlin 2002's table, so Perlin noise can take hash & 15 without a
+// modulo). Every component is -1, 0 or +1, so g.x * x + g.y * y + g.z * z is exact up to
+// the final additions. Shared with the batch kernel (noise_batch.h), which must pick the
+// same gradient bit for bit.
+struct LatticeGradient {
+  double x, y, z;
+};
+inline constexpr LatticeGradient kEdgeGradients[16] = {
+    {1, 1, 0}, {-1, 1, 0}, {1, -1, 0}, {-1, -1, 0}, {1, 0, 1}, {-1, 0, 1}, {1, 0, -1}, {-1, 0, -1},
+    {0, 1, 1}, {0, -1, 1}, {0, 1, -1}, {0, -1, -1}, {1, 1, 0}, {0, -1, 1}, {-1, 1, 0}, {0, -1, -1}};
 
 class LatticeHash {
  public:

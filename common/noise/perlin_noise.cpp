@@ -5,19 +5,12 @@
 namespace cave {
 namespace {
 
-// Perlin's grad(hash, x, y, z) as a table: entry h holds the gradient his code's
-// bit tests select for h & 15 (entries 12..15 repeat four of the twelve directions so
-// that & 15 needs no modulo). Multiplying by +-1 or 0 and adding is exact, so
+// Perlin's grad(hash, x, y, z) as a table: kEdgeGradients[h & 15] is the gradient his
+// code's bit tests select (entries 12..15 repeat four of the twelve directions so that
+// & 15 needs no modulo). Multiplying by +-1 or 0 and adding is exact, so
 // g.x*x + g.y*y + g.z*z equals his (+-u) + (+-v) (up to the sign of a zero result).
-struct Gradient {
-  double x, y, z;
-};
-constexpr Gradient kGradients[16] = {
-    {1, 1, 0}, {-1, 1, 0}, {1, -1, 0}, {-1, -1, 0}, {1, 0, 1}, {-1, 0, 1}, {1, 0, -1}, {-1, 0, -1},
-    {0, 1, 1}, {0, -1, 1}, {0, 1, -1}, {0, -1, -1}, {1, 1, 0}, {0, -1, 1}, {-1, 1, 0}, {0, -1, -1}};
-
 double Grad(int hash, double x, double y, double z) {
-  const Gradient& g = kGradients[hash & 15];
+  const LatticeGradient& g = kEdgeGradients[hash & 15];
   return g.x * x + g.y * y + g.z * z;
 }
 

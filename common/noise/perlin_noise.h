@@ -30,6 +30,9 @@ class PerlinNoise {
   // magnitude < 2^62. No allocation; deterministic bit for bit.
   double Sample(double x, double y, double z) const;
 
+  // The permutation (seeded with the constructor's seed), for the batch kernel.
+  const LatticeHash& hash() const { return hash_; }
+
  private:
   LatticeHash hash_;
 };

@@ -9,28 +9,10 @@
 namespace cave {
 namespace {
 
-constexpr double kF3 = 1.0 / 3.0;  // skew: (sqrt(3 + 1) - 1) / 3
-constexpr double kG3 = 1.0 / 6.0;  // unskew: (1 - 1 / sqrt(3 + 1)) / 3
-
-// Squared falloff radius; see the header for why 0.5 and not Gustavson's 0.6.
-constexpr double kRadius2 = 0.5;
-
-// Output scale. For a fixed point n is linear in the corner gradients, so the worst case
-// over all hash tables is sum_c max_g (r^2 - d_c^2)^4 (g . d_c); maximised numerically
-// over the cell (grid, then pattern search from 20000 random starts) it is
-// 0.013007157 (near unskewed offset (0.1669, 0.8331, 0)), so 1 / 76.8809 would reach
-// exactly 1. 76.88 keeps the unclamped maximum at 0.99999.
-// The same analysis for the directional derivative gives max |grad sum| = 0.09062009,
-// i.e. 6.9669 after scaling; kLipschitz = 7.0 rounds that up.
-constexpr double kScale = 76.88;
-
-struct Gradient {
-  double x, y, z;
-};
-// Gustavson's grad3: the midpoints of the 12 cube edges.
-constexpr Gradient kGradients[12] = {{1, 1, 0}, {-1, 1, 0}, {1, -1, 0}, {-1, -1, 0},
-                                     {1, 0, 1}, {-1, 0, 1}, {1, 0, -1}, {-1, 0, -1},
-                                     {0, 1, 1}, {0, -1, 1}, {0, 1, -1}, {0, -1, -1}};
+constexpr double kF3 = SimplexNoise::kSkew;
+constexpr double kG3 = SimplexNoise::kUnskew;
+constexpr double kRadius2 = SimplexNoise::kRadius2;
+constexpr double kScale = SimplexNoise::kScale;
 
 // max(0, t) without a branch. For max(0, t) followed by the products below GCC emits
 // a data-dependent jump, which mispredicts often on scattered points; maxsd is exact
@@ -47,7 +29,7 @@ double ClampToNonNegative(double t) {
 // (t clamped at 0) to keep the sample free of unpredictable branches. Forced inline:
 // GCC otherwise calls it four times.
 [[gnu::always_inline]] inline double Corner(int hash, double x, double y, double z) {
-  const Gradient& g = kGradients[hash % 12];
+  const LatticeGradient& g = kEdgeGradients[hash % 12];  // Gustavson's grad3
   double t = ClampToNonNegative(kRadius2 - x * x - y * y - z * z);
   t *= t;
   return t * t * (g.x * x + g.y * y + g.z * z);
