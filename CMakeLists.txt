@@ -28,6 +28,7 @@ find_package(Threads REQUIRED)
 find_package(glm CONFIG REQUIRED)
 find_package(spdlog CONFIG REQUIRED)
 find_package(PNG REQUIRED)
+find_package(hwy CONFIG REQUIRED)  # Highway, the SIMD noise kernel
 find_package(Protobuf REQUIRED)
 find_path(ASIO_INCLUDE_DIR asio.hpp REQUIRED)
 find_path(XXHASH_INCLUDE_DIR xxhash.h REQUIRED)

@@ -15,6 +15,7 @@ packages=(
   libbenchmark-dev
   libpng-dev
   libxxhash-dev
+  libhwy-dev  # Highway: the SIMD noise kernel (common/noise/noise_batch.cpp), dynamic dispatch
   nlohmann-json3-dev
   python3
   haproxy  # the balancer of scripts/cluster-local.sh and the cluster tests
