@@ -8,6 +8,10 @@ target_compile_definitions(cave_common_tests PRIVATE
   CAVE_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
   CAVE_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 gtest_discover_tests(cave_common_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+# The same suite once more with the SIMD noise kernel forced onto Highway's scalar
+# target (common/noise/noise_batch.h): every batch-vs-scalar comparison then runs there.
+add_test(NAME NoiseBatchScalarTarget COMMAND cave_common_tests)
+set_tests_properties(NoiseBatchScalarTarget PROPERTIES ENVIRONMENT CAVE_NOISE_SCALAR=1 LABELS unit)
 
 # Unit tests of the protobuf layer (conversion and loading of world specs).
 file(GLOB_RECURSE CAVE_PROTO_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/proto/*_test.cpp)

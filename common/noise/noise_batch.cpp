@@ -294,6 +294,17 @@ void ApplyTargetPolicy() {
   (void)applied;
 }
 
+// hwy::SupportedAndGeneratedTargets(). Highway 1.0.3's SupportedTargets() initialises the
+// dispatch choice with every detected target before it applies DisableTargets (the
+// dispatch trampoline, its usual caller, narrows the choice again afterwards); called
+// directly it would leave Sample() on a disabled target. Resetting the choice makes the
+// next dispatch redo it.
+std::vector<int64_t> EnumerateTargets() {
+  std::vector<int64_t> targets = hwy::SupportedAndGeneratedTargets();
+  hwy::GetChosenTarget().DeInit();
+  return targets;
+}
+
 // Top 12 bits (sign and exponent) of -1.0, 0.0 or +1.0, which fix the value.
 uint64_t Top12(double v) {
   assert(v == -1.0 || v == 0.0 || v == 1.0);
@@ -351,8 +362,7 @@ std::string NoiseBatchTargetName() {
 std::vector<std::string> NoiseBatchTargets() {
   ApplyTargetPolicy();
   std::vector<std::string> names;
-  for (int64_t target : hwy::SupportedAndGeneratedTargets())
-    names.push_back(hwy::TargetName(target));
+  for (int64_t target : EnumerateTargets()) names.push_back(hwy::TargetName(target));
   return names;
 }
 
@@ -361,7 +371,7 @@ bool ForceNoiseBatchTargetForTest(const std::string& name) {
   // Enumerate without the previous mock, which hides every other target.
   hwy::SetSupportedTargetsForTest(0);
   if (name.empty()) return true;
-  for (int64_t target : hwy::SupportedAndGeneratedTargets()) {
+  for (int64_t target : EnumerateTargets()) {
     if (name == hwy::TargetName(target)) {
       hwy::SetSupportedTargetsForTest(target);
       return true;
