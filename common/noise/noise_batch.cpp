@@ -59,14 +59,15 @@ HWY_INLINE void FloorAndWrap(V q, V* floor, VI* wrapped) {
 
 // Both noises' Grad: kEdgeGradients[h] . (x, y, z) as g.x * x + g.y * y + g.z * z, with
 // the gradient rebuilt from its packed table entry (NoiseBatchTables::gradient): each
-// 12-bit field shifted to the top and masked is exactly the double -1, 0 or +1.
+// 12-bit field shifted to the top and masked is exactly the double -1, 0 or +1 (z, the
+// lowest field, needs no mask: nothing is stored below it).
 HWY_INLINE V Grad(VI code, V x, V y, V z) {
   const D d;
   const DI di;
   const VI top = hn::Set(di, static_cast<int64_t>(0xFFF0000000000000ull));
   const V gx = hn::BitCast(d, hn::And(code, top));
   const V gy = hn::BitCast(d, hn::And(hn::ShiftLeft<12>(code), top));
-  const V gz = hn::BitCast(d, hn::And(hn::ShiftLeft<24>(code), top));
+  const V gz = hn::BitCast(d, hn::ShiftLeft<24>(code));
   return hn::Add(hn::Add(hn::Mul(gx, x), hn::Mul(gy, y)), hn::Mul(gz, z));
 }
 
@@ -212,22 +213,32 @@ HWY_INLINE V Simplex(const NoiseBatchTables& tables, V x, V y, V z) {
   return Clamp(hn::Mul(hn::Set(d, SimplexNoise::kScale), n), -1.0, 1.0);
 }
 
-// FractalNoise::Sample: the octave loop of OctaveSum, then the map to [0, 1].
+// FractalNoise::Sample for two vectors of points at once: the octave loop of
+// OctaveSum, then the map to [0, 1]. Two independent chains give the core work to do
+// while the dependent gathers of one (cell -> A -> AA -> gradient) wait on the cache.
 template <NoiseKind kKind>
-HWY_INLINE V Fractal(const NoiseBatchTables& t, V px, V py, V pz) {
+HWY_INLINE void Fractal2(const NoiseBatchTables& t, const V (&p)[2][3], V (&out)[2]) {
   const D d;
-  V sum = hn::Zero(d);
+  V sum[2] = {hn::Zero(d), hn::Zero(d)};
   for (int i = 0; i < t.octaves; ++i) {
     const V f = hn::Set(d, t.frequency[i]);
-    const V qx = hn::Add(hn::Mul(px, f), hn::Set(d, t.offset_x[i]));
-    const V qy = hn::Add(hn::Mul(py, f), hn::Set(d, t.offset_y[i]));
-    const V qz = hn::Add(hn::Mul(pz, f), hn::Set(d, t.offset_z[i]));
-    const V base = kKind == NoiseKind::kSimplex ? Simplex(t, qx, qy, qz) : Perlin(t, qx, qy, qz);
-    sum = hn::Add(sum, hn::Mul(hn::Set(d, t.amplitude[i]), base));
+    const V a = hn::Set(d, t.amplitude[i]);
+    const V ox = hn::Set(d, t.offset_x[i]);
+    const V oy = hn::Set(d, t.offset_y[i]);
+    const V oz = hn::Set(d, t.offset_z[i]);
+    for (int k = 0; k < 2; ++k) {
+      const V qx = hn::Add(hn::Mul(p[k][0], f), ox);
+      const V qy = hn::Add(hn::Mul(p[k][1], f), oy);
+      const V qz = hn::Add(hn::Mul(p[k][2], f), oz);
+      const V base = kKind == NoiseKind::kSimplex ? Simplex(t, qx, qy, qz) : Perlin(t, qx, qy, qz);
+      sum[k] = hn::Add(sum[k], hn::Mul(a, base));
+    }
   }
-  const V mapped =
-      hn::Mul(hn::Add(hn::Div(sum, hn::Set(d, t.amplitude_sum)), hn::Set(d, 1.0)), hn::Set(d, 0.5));
-  return Clamp(mapped, 0.0, 1.0);
+  for (int k = 0; k < 2; ++k) {
+    const V mapped = hn::Mul(hn::Add(hn::Div(sum[k], hn::Set(d, t.amplitude_sum)), hn::Set(d, 1.0)),
+                             hn::Set(d, 0.5));
+    out[k] = Clamp(mapped, 0.0, 1.0);
+  }
 }
 
 template <NoiseKind kKind>
@@ -236,20 +247,31 @@ void SampleKind(const NoiseBatchTables& t, const double* x, const double* y, con
   const D d;
   const size_t lanes = hn::Lanes(d);
   size_t i = 0;
-  for (; i + lanes <= n; i += lanes) {
-    const V v = Fractal<kKind>(t, hn::LoadU(d, x + i), hn::LoadU(d, y + i), hn::LoadU(d, z + i));
-    hn::StoreU(v, d, out + i);
+  for (; i + 2 * lanes <= n; i += 2 * lanes) {
+    const V p[2][3] = {
+        {hn::LoadU(d, x + i), hn::LoadU(d, y + i), hn::LoadU(d, z + i)},
+        {hn::LoadU(d, x + i + lanes), hn::LoadU(d, y + i + lanes), hn::LoadU(d, z + i + lanes)}};
+    V v[2];
+    Fractal2<kKind>(t, p, v);
+    hn::StoreU(v[0], d, out + i);
+    hn::StoreU(v[1], d, out + i + lanes);
   }
   if (i == n) return;
-  // The tail through zero-padded copies (0 is a valid point; its lanes are dropped).
+  // The tail (fewer than two vectors) through zero-padded copies (0 is a valid point; its
+  // lanes are dropped).
   constexpr size_t kMaxLanes = HWY_MAX_BYTES / sizeof(double);
-  HWY_ALIGN double bx[kMaxLanes] = {}, by[kMaxLanes] = {}, bz[kMaxLanes] = {}, bo[kMaxLanes];
-  const size_t rest = n - i;
+  HWY_ALIGN double bx[2 * kMaxLanes] = {}, by[2 * kMaxLanes] = {}, bz[2 * kMaxLanes] = {};
+  HWY_ALIGN double bo[2 * kMaxLanes];
   std::copy(x + i, x + n, bx);
   std::copy(y + i, y + n, by);
   std::copy(z + i, z + n, bz);
-  hn::Store(Fractal<kKind>(t, hn::Load(d, bx), hn::Load(d, by), hn::Load(d, bz)), d, bo);
-  std::copy(bo, bo + rest, out + i);
+  const V p[2][3] = {{hn::Load(d, bx), hn::Load(d, by), hn::Load(d, bz)},
+                     {hn::Load(d, bx + lanes), hn::Load(d, by + lanes), hn::Load(d, bz + lanes)}};
+  V v[2];
+  Fractal2<kKind>(t, p, v);
+  hn::Store(v[0], d, bo);
+  hn::Store(v[1], d, bo + lanes);
+  std::copy(bo, bo + (n - i), out + i);
 }
 
 }  // namespace
