@@ -45,15 +45,17 @@ HWY_INLINE V Clamp(V v, double lo, double hi) {
 
 // FloorToInt64 (lattice_hash.h) and its "& 255", for |q| < 2^51. *floor is
 // static_cast<double>(FloorToInt64(q)): the same integer (the rounding instruction and
-// truncate-and-correct agree on every double), + 0.0 turning floor(-0.0) = -0.0 into the
-// +0.0 that the int64 round trip gives. The wrap adds 1.5 * 2^52: for an integer f with
-// |f| <= 2^51 the sum lies in [2^52, 2^53], where doubles are the integers, so it is
-// exact and its low mantissa bits hold f + 2^51, whose low 8 bits are f & 255 (two's
-// complement wrap, 2^51 being a multiple of 256).
+// truncate-and-correct agree on every double). The one double where they could differ
+// is the sign of floor(-0.0), and q is never -0.0 here: the Perlin argument is
+// p * f + offset with offset >= +0, and x + (+0) is +0 for x = -0; the simplex one is
+// that plus s, and a sum is -0 only if both terms are. The wrap adds 1.5 * 2^52: for an
+// integer f with |f| <= 2^51 the sum lies in [2^52, 2^53], where doubles are the
+// integers, so it is exact and its low mantissa bits hold f + 2^51, whose low 8 bits are
+// f & 255 (two's complement wrap, 2^51 being a multiple of 256).
 HWY_INLINE void FloorAndWrap(V q, V* floor, VI* wrapped) {
   const D d;
   const DI di;
-  *floor = hn::Add(hn::Floor(q), hn::Zero(d));
+  *floor = hn::Floor(q);
   *wrapped = hn::And(hn::BitCast(di, hn::Add(*floor, hn::Set(d, 0x1.8p52))), hn::Set(di, 255));
 }
 
@@ -90,7 +92,8 @@ HWY_INLINE VI Low(VI pair) {
   return hn::And(pair, hn::Set(DI(), 0xFFFFFFFF));
 }
 HWY_INLINE VI High(VI pair) {
-  return hn::ShiftRight<32>(pair);
+  const hn::RebindToUnsigned<D> du;  // a logical shift: AVX2 has no 64-bit arithmetic one
+  return hn::BitCast(DI(), hn::ShiftRight<32>(hn::BitCast(du, pair)));
 }
 
 // PerlinNoise::Sample.
@@ -119,18 +122,18 @@ HWY_INLINE V Perlin(const NoiseBatchTables& t, V qx, V qy, V qz) {
   const VI ab = hn::Add(High(pa), cz);
   const VI ba = hn::Add(Low(pb), cz);
   const VI bb = hn::Add(High(pb), cz);
-  const VI one = hn::Set(di, 1);
+  // gradient[i + 1] as a gather from gradient + 1 (i + 1 <= 511: no wrap needed).
   auto g = [&](VI index) { return hn::GatherIndex(di, t.gradient, index); };
+  auto g1 = [&](VI index) { return hn::GatherIndex(di, t.gradient + 1, index); };
 
   const V x1 = hn::Sub(x, hn::Set(d, 1.0));
   const V y1 = hn::Sub(y, hn::Set(d, 1.0));
   const V z1 = hn::Sub(z, hn::Set(d, 1.0));
-  const V value = Lerp(
-      w,
-      Lerp(v, Lerp(u, Grad(g(aa), x, y, z), Grad(g(ba), x1, y, z)),
-           Lerp(u, Grad(g(ab), x, y1, z), Grad(g(bb), x1, y1, z))),
-      Lerp(v, Lerp(u, Grad(g(hn::Add(aa, one)), x, y, z1), Grad(g(hn::Add(ba, one)), x1, y, z1)),
-           Lerp(u, Grad(g(hn::Add(ab, one)), x, y1, z1), Grad(g(hn::Add(bb, one)), x1, y1, z1))));
+  const V value = Lerp(w,
+                       Lerp(v, Lerp(u, Grad(g(aa), x, y, z), Grad(g(ba), x1, y, z)),
+                            Lerp(u, Grad(g(ab), x, y1, z), Grad(g(bb), x1, y1, z))),
+                       Lerp(v, Lerp(u, Grad(g1(aa), x, y, z1), Grad(g1(ba), x1, y, z1)),
+                            Lerp(u, Grad(g1(ab), x, y1, z1), Grad(g1(bb), x1, y1, z1))));
   return Clamp(value, -1.0, 1.0);
 }
 
@@ -144,10 +147,11 @@ HWY_INLINE V SimplexCorner(VI code, V x, V y, V z) {
   return hn::Mul(hn::Mul(t, t), Grad(code, x, y, z));
 }
 
-// The integer 0 or 1 of a comparison (simplex_noise.cpp's i1, j2, ...).
-HWY_INLINE VI Bit(M m) {
+// v + (m ? 1 : 0), the integer offset of a comparison (simplex_noise.cpp's i1, j2, ...):
+// a true mask lane is all ones, i.e. -1.
+HWY_INLINE VI AddBit(VI v, M m) {
   const DI di;
-  return hn::IfThenElseZero(hn::RebindMask(di, m), hn::Set(di, 1));
+  return hn::Sub(v, hn::VecFromMask(di, hn::RebindMask(di, m)));
 }
 
 // SimplexNoise::Sample.
@@ -203,8 +207,8 @@ HWY_INLINE V Simplex(const NoiseBatchTables& tables, V x, V y, V z) {
   auto perm = [&](VI index) { return hn::GatherIndex(di, tables.perm, index); };
   auto grad = [&](VI index) { return hn::GatherIndex(di, tables.gradient, index); };
   const VI h0 = grad(hn::Add(ii, perm(hn::Add(jj, pk0))));
-  const VI h1 = grad(hn::Add(hn::Add(ii, Bit(i1)), perm(hn::Add(hn::Add(jj, Bit(j1)), pk1))));
-  const VI h2 = grad(hn::Add(hn::Add(ii, Bit(i2)), perm(hn::Add(hn::Add(jj, Bit(j2)), pk2))));
+  const VI h1 = grad(hn::Add(AddBit(ii, i1), perm(hn::Add(AddBit(jj, j1), pk1))));
+  const VI h2 = grad(hn::Add(AddBit(ii, i2), perm(hn::Add(AddBit(jj, j2), pk2))));
   const VI h3 = grad(hn::Add(hn::Add(ii, vone), perm(hn::Add(hn::Add(jj, vone), pk3))));
 
   const V n = hn::Add(hn::Add(hn::Add(SimplexCorner(h0, x0, y0, z0), SimplexCorner(h1, x1, y1, z1)),
@@ -213,32 +217,22 @@ HWY_INLINE V Simplex(const NoiseBatchTables& tables, V x, V y, V z) {
   return Clamp(hn::Mul(hn::Set(d, SimplexNoise::kScale), n), -1.0, 1.0);
 }
 
-// FractalNoise::Sample for two vectors of points at once: the octave loop of
-// OctaveSum, then the map to [0, 1]. Two independent chains give the core work to do
-// while the dependent gathers of one (cell -> A -> AA -> gradient) wait on the cache.
+// FractalNoise::Sample: the octave loop of OctaveSum, then the map to [0, 1].
 template <NoiseKind kKind>
-HWY_INLINE void Fractal2(const NoiseBatchTables& t, const V (&p)[2][3], V (&out)[2]) {
+HWY_INLINE V Fractal(const NoiseBatchTables& t, V px, V py, V pz) {
   const D d;
-  V sum[2] = {hn::Zero(d), hn::Zero(d)};
+  V sum = hn::Zero(d);
   for (int i = 0; i < t.octaves; ++i) {
     const V f = hn::Set(d, t.frequency[i]);
-    const V a = hn::Set(d, t.amplitude[i]);
-    const V ox = hn::Set(d, t.offset_x[i]);
-    const V oy = hn::Set(d, t.offset_y[i]);
-    const V oz = hn::Set(d, t.offset_z[i]);
-    for (int k = 0; k < 2; ++k) {
-      const V qx = hn::Add(hn::Mul(p[k][0], f), ox);
-      const V qy = hn::Add(hn::Mul(p[k][1], f), oy);
-      const V qz = hn::Add(hn::Mul(p[k][2], f), oz);
-      const V base = kKind == NoiseKind::kSimplex ? Simplex(t, qx, qy, qz) : Perlin(t, qx, qy, qz);
-      sum[k] = hn::Add(sum[k], hn::Mul(a, base));
-    }
+    const V qx = hn::Add(hn::Mul(px, f), hn::Set(d, t.offset_x[i]));
+    const V qy = hn::Add(hn::Mul(py, f), hn::Set(d, t.offset_y[i]));
+    const V qz = hn::Add(hn::Mul(pz, f), hn::Set(d, t.offset_z[i]));
+    const V base = kKind == NoiseKind::kSimplex ? Simplex(t, qx, qy, qz) : Perlin(t, qx, qy, qz);
+    sum = hn::Add(sum, hn::Mul(hn::Set(d, t.amplitude[i]), base));
   }
-  for (int k = 0; k < 2; ++k) {
-    const V mapped = hn::Mul(hn::Add(hn::Div(sum[k], hn::Set(d, t.amplitude_sum)), hn::Set(d, 1.0)),
-                             hn::Set(d, 0.5));
-    out[k] = Clamp(mapped, 0.0, 1.0);
-  }
+  const V mapped =
+      hn::Mul(hn::Add(hn::Div(sum, hn::Set(d, t.amplitude_sum)), hn::Set(d, 1.0)), hn::Set(d, 0.5));
+  return Clamp(mapped, 0.0, 1.0);
 }
 
 template <NoiseKind kKind>
@@ -247,31 +241,20 @@ void SampleKind(const NoiseBatchTables& t, const double* x, const double* y, con
   const D d;
   const size_t lanes = hn::Lanes(d);
   size_t i = 0;
-  for (; i + 2 * lanes <= n; i += 2 * lanes) {
-    const V p[2][3] = {
-        {hn::LoadU(d, x + i), hn::LoadU(d, y + i), hn::LoadU(d, z + i)},
-        {hn::LoadU(d, x + i + lanes), hn::LoadU(d, y + i + lanes), hn::LoadU(d, z + i + lanes)}};
-    V v[2];
-    Fractal2<kKind>(t, p, v);
-    hn::StoreU(v[0], d, out + i);
-    hn::StoreU(v[1], d, out + i + lanes);
+  for (; i + lanes <= n; i += lanes) {
+    const V v = Fractal<kKind>(t, hn::LoadU(d, x + i), hn::LoadU(d, y + i), hn::LoadU(d, z + i));
+    hn::StoreU(v, d, out + i);
   }
   if (i == n) return;
-  // The tail (fewer than two vectors) through zero-padded copies (0 is a valid point; its
-  // lanes are dropped).
+  // The tail through zero-padded copies (0 is a valid point; its lanes are dropped).
   constexpr size_t kMaxLanes = HWY_MAX_BYTES / sizeof(double);
-  HWY_ALIGN double bx[2 * kMaxLanes] = {}, by[2 * kMaxLanes] = {}, bz[2 * kMaxLanes] = {};
-  HWY_ALIGN double bo[2 * kMaxLanes];
+  HWY_ALIGN double bx[kMaxLanes] = {}, by[kMaxLanes] = {}, bz[kMaxLanes] = {}, bo[kMaxLanes];
+  const size_t rest = n - i;
   std::copy(x + i, x + n, bx);
   std::copy(y + i, y + n, by);
   std::copy(z + i, z + n, bz);
-  const V p[2][3] = {{hn::Load(d, bx), hn::Load(d, by), hn::Load(d, bz)},
-                     {hn::Load(d, bx + lanes), hn::Load(d, by + lanes), hn::Load(d, bz + lanes)}};
-  V v[2];
-  Fractal2<kKind>(t, p, v);
-  hn::Store(v[0], d, bo);
-  hn::Store(v[1], d, bo + lanes);
-  std::copy(bo, bo + (n - i), out + i);
+  hn::Store(Fractal<kKind>(t, hn::Load(d, bx), hn::Load(d, by), hn::Load(d, bz)), d, bo);
+  std::copy(bo, bo + rest, out + i);
 }
 
 }  // namespace

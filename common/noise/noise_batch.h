@@ -6,12 +6,11 @@
 // code's IEEE double operations in the scalar code's order (the build has
 // -ffp-contract=off, and the kernel never uses a fused multiply-add), with no
 // approximations; floor is an exact rounding instruction (or Highway's exact emulation)
-// where the scalar code truncates to int64 and corrects, which is the same integer; the
-// permutation and gradient lookups read tables built from the same LatticeHash and
-// kEdgeGradients. The one value that may differ is the sign of a zero inside a sample,
-// and the kernel even normalises that (floor(-0.0) + 0.0 = +0.0 like the scalar
-// (double)int64_t{0}); tests/common/noise/noise_batch_test.cpp compares all bits over
-// millions of points for every target this machine can run.
+// where the scalar code truncates to int64 and corrects, which gives the same integer;
+// the permutation and gradient lookups are gathers from tables built from the same
+// LatticeHash and kEdgeGradients; clamps are the comparisons of std::clamp, not min/max
+// (which treat zeros of both signs differently). tests/common/noise/noise_batch_test.cpp
+// compares all bits over millions of points for every target this machine can run.
 //
 // Lanes: 8 doubles per vector with AVX-512 (Highway's AVX3 targets), 4 with AVX2, 2 with
 // SSE4/SSSE3, 1 with the portable fallback (Highway's SCALAR target with Debian 12's
