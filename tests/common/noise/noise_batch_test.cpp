@@ -162,6 +162,17 @@ TEST(NoiseBatchTest, TargetsIncludeTheScalarFallback) {
   EXPECT_FALSE(ForceNoiseBatchTargetForTest("NO_SUCH_TARGET"));
 }
 
+// Random points per configuration: 2^18 (about 2.4M points per target over the eight
+// configurations with the structured ones); sanitizer builds, 10-20 times slower, check
+// memory safety on 2^14.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr int kRandomPoints = 1 << 14;
+constexpr size_t kMinPointsPerTarget = 300'000;
+#else
+constexpr int kRandomPoints = 1 << 18;
+constexpr size_t kMinPointsPerTarget = 2'000'000;
+#endif
+
 TEST(NoiseBatchTest, BitIdenticalToScalarOnEveryTarget) {
   TargetGuard guard;
   const std::vector<std::string> targets = NoiseBatchTargets();
@@ -169,7 +180,7 @@ TEST(NoiseBatchTest, BitIdenticalToScalarOnEveryTarget) {
   for (const NoiseParams& params : Configurations()) {
     const FractalNoise noise(params);
     const NoiseBatch batch(noise);
-    const Points points = TestPoints(noise, 1 << 18);
+    const Points points = TestPoints(noise, kRandomPoints);
     const std::vector<double> expected = ScalarReference(noise, points);
     for (const std::string& target : targets) {
       ASSERT_TRUE(ForceNoiseBatchTargetForTest(target));
@@ -184,7 +195,7 @@ TEST(NoiseBatchTest, BitIdenticalToScalarOnEveryTarget) {
     }
   }
   std::printf("compared %zu batch values with the scalar ones\n", total);
-  EXPECT_GE(total, size_t{2'000'000} * targets.size());
+  EXPECT_GE(total, kMinPointsPerTarget * targets.size());
 }
 
 // Every count (tails of every length), unaligned starts, and out aliasing an input.
