@@ -60,7 +60,7 @@ struct NoiseBatchTables {
 class NoiseBatch {
  public:
   // Copies the octave constants and the permutation of `noise` (which may be destroyed
-  // afterwards). About 12 KiB; building one costs a few microseconds.
+  // afterwards). About 13 KiB (three 512-entry tables, built by one loop over them).
   explicit NoiseBatch(const FractalNoise& noise);
 
   // out[i] = noise.Sample({x[i], y[i], z[i]}) bit for bit, for i in [0, n).
@@ -93,13 +93,15 @@ class NoiseBatch {
 std::string NoiseBatchTargetName();
 
 // The names of every target Sample() may run on in this process, best first: compiled
-// in, supported by this CPU, allowed by CAVE_NOISE_SCALAR. Thread-safe.
+// in, supported by this CPU, allowed by CAVE_NOISE_SCALAR. Thread-safe, but it makes
+// Highway redo its choice of target: a Sample() running at the same time may run on any
+// compiled target (with the same bits, but CAVE_NOISE_SCALAR not yet applied).
 std::vector<std::string> NoiseBatchTargets();
 
 // Tests only: makes every following Sample() in the process run on the target `name` (one
 // of NoiseBatchTargets()), or restores the normal choice for an empty name. Returns false
-// (and changes nothing) for any other name. Not thread-safe: call it while no Sample()
-// runs (it rewrites Highway's process-wide dispatch state).
+// for any other name, with the normal choice restored. Not thread-safe: call it while no
+// Sample() runs (it rewrites Highway's process-wide dispatch state).
 bool ForceNoiseBatchTargetForTest(const std::string& name);
 
 }  // namespace cave

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -230,6 +231,27 @@ TEST(NoiseBatchTest, AnyCountAlignmentAndAliasing) {
       batch.Sample(x.data(), points.y.data(), points.z.data(), x.size(), x.data());
       for (size_t i = 0; i < x.size(); ++i) EXPECT_EQ(x[i], expected[i]) << target << " " << i;
     }
+  }
+}
+
+// One NoiseBatch shared by several threads (the first calls race to pick the target).
+TEST(NoiseBatchTest, ConcurrentCallsShareOneBatch) {
+  const FractalNoise noise({NoiseKind::kPerlin, 1, 0.08, 4});
+  const NoiseBatch batch(noise);
+  const Points points = TestPoints(noise, 1 << 14);
+  const std::vector<double> expected = ScalarReference(noise, points);
+  constexpr int kThreads = 4;
+  std::vector<std::vector<double>> results(kThreads, std::vector<double>(points.size()));
+  std::vector<std::thread> threads;
+  for (int k = 0; k < kThreads; ++k) {
+    threads.emplace_back([&, k] {
+      batch.Sample(points.x.data(), points.y.data(), points.z.data(), points.size(),
+                   results[k].data());
+    });
+  }
+  for (std::thread& thread : threads) thread.join();
+  for (int k = 0; k < kThreads; ++k) {
+    EXPECT_EQ(CountBitMismatches(expected, results[k], points, "thread"), 0u) << k;
   }
 }
 
