@@ -43,6 +43,14 @@ HWY_INLINE V Clamp(V v, double lo, double hi) {
   return hn::IfThenElse(hn::Lt(v, vlo), vlo, hn::IfThenElse(hn::Lt(vhi, v), vhi, v));
 }
 
+// std::clamp(v, -1.0, 1.0) for a non-NaN v as Min(Max(v, -1), 1): with bounds that are
+// not zero, Max and Min only differ from the comparisons when v equals a bound, and then
+// both return that same value.
+HWY_INLINE V ClampUnit(V v) {
+  const D d;
+  return hn::Min(hn::Max(v, hn::Set(d, -1.0)), hn::Set(d, 1.0));
+}
+
 // FloorToInt64 (lattice_hash.h) and its "& 255", for |q| < 2^51. *floor is
 // static_cast<double>(FloorToInt64(q)): the same integer (the rounding instruction and
 // truncate-and-correct agree on every double). The one double where they could differ
@@ -134,7 +142,7 @@ HWY_INLINE V Perlin(const NoiseBatchTables& t, V qx, V qy, V qz) {
                             Lerp(u, Grad(g(ab), x, y1, z), Grad(g(bb), x1, y1, z))),
                        Lerp(v, Lerp(u, Grad(g1(aa), x, y, z1), Grad(g1(ba), x1, y, z1)),
                             Lerp(u, Grad(g1(ab), x, y1, z1), Grad(g1(bb), x1, y1, z1))));
-  return Clamp(value, -1.0, 1.0);
+  return ClampUnit(value);
 }
 
 // simplex_noise.cpp's Corner; t > 0 ? t : 0 is its maxsd(t, 0) (and its std::max(0, t)).
@@ -214,7 +222,7 @@ HWY_INLINE V Simplex(const NoiseBatchTables& tables, V x, V y, V z) {
   const V n = hn::Add(hn::Add(hn::Add(SimplexCorner(h0, x0, y0, z0), SimplexCorner(h1, x1, y1, z1)),
                               SimplexCorner(h2, x2, y2, z2)),
                       SimplexCorner(h3, x3, y3, z3));
-  return Clamp(hn::Mul(hn::Set(d, SimplexNoise::kScale), n), -1.0, 1.0);
+  return ClampUnit(hn::Mul(hn::Set(d, SimplexNoise::kScale), n));
 }
 
 // FractalNoise::Sample: the octave loop of OctaveSum, then the map to [0, 1].
