@@ -8,9 +8,10 @@
 // approximations; floor is an exact rounding instruction (or Highway's exact emulation)
 // where the scalar code truncates to int64 and corrects, which gives the same integer;
 // the permutation and gradient lookups are gathers from tables built from the same
-// LatticeHash and kEdgeGradients; clamps are the comparisons of std::clamp, not min/max
-// (which treat zeros of both signs differently). tests/common/noise/noise_batch_test.cpp
-// compares all bits over millions of points for every target this machine can run.
+// LatticeHash and kEdgeGradients; clamps return std::clamp's bits (min/max only where
+// no bound is zero: they treat zeros of both signs differently). The test
+// (tests/common/noise/noise_batch_test.cpp) compares all bits over millions of points for
+// every target the machine running it supports.
 //
 // Lanes: 8 doubles per vector with AVX-512 (Highway's AVX3 targets), 4 with AVX2, 2 with
 // SSE4/SSSE3, 1 with the portable fallback (Highway's SCALAR target with Debian 12's
