@@ -1,8 +1,8 @@
 # The generation core: plain data in, plain data out. One static library per folder,
 # cave_<folder>, linked to the libraries of exactly the folders that cmake/layers.cmake
 # lets it include; external libraries only where a folder uses them: GLM and the
-# standard library throughout, xxHash only in chunk/; never Asio, protobuf or libpng
-# (pictures are drawn by the client, client/render). cave_common is every folder at
+# standard library throughout, xxHash only in chunk/, Highway only in noise/; never
+# Asio, protobuf or libpng (pictures are drawn by the client, client/render). cave_common is every folder at
 # once, for the layers above.
 
 # cave_common_library(FOLDER SOURCES...): the library cave_FOLDER of common/FOLDER.
@@ -22,10 +22,14 @@ endfunction()
 cave_common_library(noise
   noise/fractal_noise.cpp
   noise/lattice_hash.cpp
+  noise/noise_batch.cpp
   noise/noise_kind.cpp
   noise/perlin_noise.cpp
   noise/prng.cpp
   noise/simplex_noise.cpp)
+
+# The SIMD noise kernel (noise_batch.cpp, dynamic dispatch) is the one user of Highway.
+target_link_libraries(cave_noise PRIVATE hwy::hwy)
 
 cave_common_library(mesh
   mesh/mesh_validation.cpp
