@@ -1,5 +1,6 @@
 #include "client/generate_command.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -79,8 +80,12 @@ int RunGenerateCommand(int argc, char** argv, int first) {
   if (!have_box) return Fail("--box X0 Y0 Z0 X1 Y1 Z1 is required");
   const auto spec = LoadWorldSpec(args.Value("world").value_or("default"), &error);
   if (!spec) return Fail(error);
+  const auto startup = std::chrono::steady_clock::now();
   auto world = World::Build(*spec, &error);
   if (!world) return Fail(error);
+  const WorldField field(*world);
+  const double startup_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - startup).count();
   int threads = 0;
   const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (!args.GetInt("threads", hw, &threads, &error)) return Fail(error);
@@ -107,9 +112,10 @@ int RunGenerateCommand(int argc, char** argv, int first) {
 
   // Generate on a pool of workers, with progress.
   const auto start = std::chrono::steady_clock::now();
-  const WorldField field(*world);
   std::vector<GeneratedChunk> chunks(keys.size());
   std::atomic<size_t> next{0}, done{0};
+  std::mutex finish_mutex;
+  auto finish = start;  // when the last worker ran out of chunks (not when we noticed)
   std::vector<std::thread> pool;
   for (int t = 0; t < threads; ++t) {
     pool.emplace_back([&] {
@@ -117,6 +123,9 @@ int RunGenerateCommand(int argc, char** argv, int first) {
         chunks[i] = GenerateChunk(field, keys[i]);
         ++done;
       }
+      const auto now = std::chrono::steady_clock::now();
+      const std::lock_guard<std::mutex> lock(finish_mutex);
+      finish = std::max(finish, now);
     });
   }
   while (!quiet && done.load() < keys.size()) {
@@ -124,8 +133,7 @@ int RunGenerateCommand(int argc, char** argv, int first) {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
   for (auto& th : pool) th.join();
-  const double gen_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double gen_seconds = std::chrono::duration<double>(finish - start).count();
   if (!quiet) std::fprintf(stderr, "\rgenerating: %zu / %zu chunks\n", keys.size(), keys.size());
 
   std::vector<const ChunkMesh*> meshes;
@@ -137,20 +145,20 @@ int RunGenerateCommand(int argc, char** argv, int first) {
 
   ChunkStats total;
   uint64_t non_empty = 0;
+  std::vector<double> surface_ms;  // CPU milliseconds of each chunk with surface
   nlohmann::ordered_json hashes = nlohmann::ordered_json::object();
   for (const GeneratedChunk& c : chunks) {
     const ChunkStats& st = c.stats;
     total.classify.voxels += st.classify.voxels;
+    total.classify.classified_voxels += st.classify.classified_voxels;
     total.classify.voxel_samples += st.classify.voxel_samples;
     total.classify.noise_samples += st.classify.noise_samples;
     total.stone_pass.components_counted += st.stone_pass.components_counted;
     total.air_pass.components_counted += st.air_pass.components_counted;
-    total.seconds_classify += st.seconds_classify;
-    total.seconds_cleanup += st.seconds_cleanup;
-    total.seconds_octree += st.seconds_octree;
-    total.seconds_mesh += st.seconds_mesh;
-    total.seconds_smooth += st.seconds_smooth;
+    total.wall += st.wall;
+    total.cpu += st.cpu;
     non_empty += !c.mesh.empty();
+    if (!c.mesh.empty()) surface_ms.push_back(1e3 * st.cpu.Total());
     char hex[17];
     std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(c.hash));
     hashes[std::to_string(c.mesh.key.x) + "," + std::to_string(c.mesh.key.y) + "," +
@@ -213,11 +221,27 @@ int RunGenerateCommand(int argc, char** argv, int first) {
     j["seamless"] = report.seamless();
     j["threads"] = threads;
     j["seconds"] = seconds;
-    j["seconds_by_phase"] = {{"classify", total.seconds_classify},
-                             {"cleanup", total.seconds_cleanup},
-                             {"octree", total.seconds_octree},
-                             {"mesh", total.seconds_mesh},
-                             {"smooth_and_normals", total.seconds_smooth}};
+    j["startup_seconds"] = startup_seconds;
+    j["generation_seconds"] = gen_seconds;
+    j["classified_voxels_per_voxel"] =
+        static_cast<double>(total.classify.classified_voxels) / chunk_voxels;
+    // Generation only (no start-up, validation or welding); wall time over all threads,
+    // and the CPU time the generating threads spent, per chunk voxel.
+    j["ns_per_voxel"] = 1e9 * gen_seconds / chunk_voxels;
+    j["cpu_ns_per_voxel"] = 1e9 * total.cpu.Total() / chunk_voxels;
+    std::sort(surface_ms.begin(), surface_ms.end());
+    j["p50_cpu_ms_per_surface_chunk"] =
+        surface_ms.empty() ? 0.0 : surface_ms[surface_ms.size() / 2];
+    const auto phases = [](const PhaseSeconds& p) {
+      return nlohmann::ordered_json{{"classify", p.classify},
+                                    {"cleanup", p.cleanup},
+                                    {"octree", p.octree},
+                                    {"mesh", p.mesh},
+                                    {"smooth_and_normals", p.smooth},
+                                    {"encode_and_hash", p.encode}};
+    };
+    j["seconds_by_phase"] = phases(total.wall);
+    j["cpu_seconds_by_phase"] = phases(total.cpu);
     j["chunk_hashes"] = hashes;
     std::ofstream f(*path);
     f << j.dump(2) << "\n";

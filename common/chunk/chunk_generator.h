@@ -33,14 +33,23 @@
 
 namespace cave {
 
+// Seconds spent in each phase of chunk_pipeline.h.
+struct PhaseSeconds {
+  double classify = 0, cleanup = 0, octree = 0, mesh = 0, smooth = 0, encode = 0;
+
+  double Total() const { return classify + cleanup + octree + mesh + smooth + encode; }
+  PhaseSeconds& operator+=(const PhaseSeconds& o);
+};
+
 struct ChunkStats {
   ClassifyStats classify;
   CleanupStats stone_pass, air_pass;
   uint64_t faces = 0;
   uint64_t tjunctions_split = 0;
   uint64_t triangles = 0;
-  double seconds_classify = 0, seconds_cleanup = 0, seconds_octree = 0, seconds_mesh = 0,
-         seconds_smooth = 0, seconds = 0;
+  // Wall-clock seconds (steady clock) and CPU seconds of the generating thread
+  // (CLOCK_THREAD_CPUTIME_ID, which a busy machine does not inflate) per phase.
+  PhaseSeconds wall, cpu;
 };
 
 struct GeneratedChunk {

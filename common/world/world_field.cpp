@@ -129,6 +129,7 @@ void WorldField::Classify(const glm::ivec3& lo, const glm::ivec3& size, VoxelGri
   ClassifyStats local;
   *grid = VoxelGrid(size.x, size.y, size.z, true);
   local.voxels = static_cast<uint64_t>(size.x) * size.y * size.z;
+  local.classified_voxels = local.voxels;
   std::vector<uint32_t> candidates;
   world_.PrimitivesNear(VoxelBoxMetres(lo, size, voxel_size_), &candidates);
   // Aligned blocks of kBlock^3 cover the box; each is decided or split.
@@ -145,6 +146,7 @@ void WorldField::Classify(const glm::ivec3& lo, const glm::ivec3& size, VoxelGri
       }
   if (stats != nullptr) {
     stats->voxels += local.voxels;
+    stats->classified_voxels += local.classified_voxels;
     stats->voxel_samples += local.voxel_samples;
     stats->noise_samples += local.noise_samples;
     stats->blocks_decided += local.blocks_decided;

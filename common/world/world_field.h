@@ -31,7 +31,10 @@
 namespace cave {
 
 struct ClassifyStats {
-  uint64_t voxels = 0;          // voxels classified
+  uint64_t voxels = 0;  // voxels classified
+  // Voxels whose classification was computed (not taken from a cache): summed over a
+  // region's chunks and divided by their voxels, how often each voxel was classified.
+  uint64_t classified_voxels = 0;
   uint64_t voxel_samples = 0;   // voxels evaluated one by one
   uint64_t noise_samples = 0;   // noise evaluations (voxels and block centres)
   uint64_t blocks_decided = 0;  // blocks settled from bounds

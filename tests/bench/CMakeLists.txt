@@ -5,3 +5,6 @@ foreach(src ${CAVE_BENCH_SOURCES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE cave_common benchmark::benchmark benchmark::benchmark_main)
 endforeach()
+# The chunk phases run on the default world and on a spec file (cave_proto loads both).
+target_link_libraries(chunk_phase_bench PRIVATE cave_proto)
+target_compile_definitions(chunk_phase_bench PRIVATE CAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

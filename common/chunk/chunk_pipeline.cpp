@@ -1,0 +1,232 @@
+#include "common/chunk/chunk_pipeline.h"
+
+#include <time.h>
+
+#include <algorithm>
+#include <bit>
+#include <chrono>
+#include <cmath>
+
+#include "common/chunk/chunk_encoding.h"
+#include "common/octree/flood_fill.h"
+#include "common/octree/octree.h"
+#include "common/surface/boundary_mesh.h"
+#include "common/surface/laplacian_smoothing.h"
+#include "common/surface/occupancy.h"
+#include "common/surface/vertex_normals.h"
+
+namespace cave {
+namespace {
+
+// Wall and thread CPU time since construction or the last Lap().
+class PhaseClock {
+ public:
+  PhaseClock() { Lap(nullptr, nullptr); }
+  void Lap(double* wall, double* cpu) {
+    const auto w = std::chrono::steady_clock::now();
+    const double c = ThreadCpuSeconds();
+    if (wall != nullptr) *wall += std::chrono::duration<double>(w - wall_).count();
+    if (cpu != nullptr) *cpu += c - cpu_;
+    wall_ = w;
+    cpu_ = c;
+  }
+
+ private:
+  static double ThreadCpuSeconds() {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  }
+  std::chrono::steady_clock::time_point wall_;
+  double cpu_ = 0;
+};
+
+// Unit faces of the margin shell: every air voxel of the chunk grown by M, outside the
+// chunk, against each stone neighbour. They are what the neighbouring chunks have in
+// their finest band.
+void AddMarginFaces(const Occupancy& occ, const glm::ivec3& chunk_lo, int size, int margin,
+                    std::vector<BoundaryFace>* faces) {
+  const glm::ivec3 lo = chunk_lo - margin, hi = chunk_lo + size + margin;
+  const glm::ivec3 clo = chunk_lo, chi = chunk_lo + size;
+  for (int z = lo.z; z < hi.z; ++z)
+    for (int y = lo.y; y < hi.y; ++y)
+      for (int x = lo.x; x < hi.x; ++x) {
+        const glm::ivec3 v(x, y, z);
+        const bool inside =
+            x >= clo.x && y >= clo.y && z >= clo.z && x < chi.x && y < chi.y && z < chi.z;
+        if (inside || occ.Stone(v)) continue;
+        for (int axis = 0; axis < 3; ++axis) {
+          for (int side = -1; side <= 1; side += 2) {
+            glm::ivec3 w = v;
+            w[axis] += side;
+            if (!occ.Stone(w)) continue;
+            BoundaryFace f;
+            f.axis = static_cast<uint8_t>(axis);
+            f.plane = side > 0 ? v[axis] + 1 : v[axis];
+            f.u0 = v[(axis + 1) % 3];
+            f.v0 = v[(axis + 2) % 3];
+            f.size = 1;
+            f.normal_positive = side < 0;  // the air voxel is on the + side of the plane
+            faces->push_back(f);
+          }
+        }
+      }
+}
+
+}  // namespace
+
+PhaseSeconds& PhaseSeconds::operator+=(const PhaseSeconds& o) {
+  classify += o.classify;
+  cleanup += o.cleanup;
+  octree += o.octree;
+  mesh += o.mesh;
+  smooth += o.smooth;
+  encode += o.encode;
+  return *this;
+}
+
+void ChunkPipeline::Bind(const WorldField& field) {
+  field_ = &field;
+  size_ = field.world().spec().chunk_size;
+  margin_ = field.world().spec().smooth_iterations + 2;
+  halo_ = field.world().spec().cleanup_extent;
+}
+
+void ChunkPipeline::Classify(const ChunkKey& key) {
+  key_ = key;
+  result_ = GeneratedChunk{};
+  result_.mesh.key = key;
+  result_.mesh.chunk_size = size_;
+  own_faces_ = 0;
+  chunk_lo_ = key.Origin(size_);
+  const int reach = margin_ + 1 + 2 * halo_;
+  origin_ = chunk_lo_ - reach;
+  field_->Classify(origin_, glm::ivec3(size_ + 2 * reach), &window_, &result_.stats.classify);
+}
+
+void ChunkPipeline::Cleanup() {
+  const int reach = margin_ + 1 + 2 * halo_;
+  const glm::ivec3 size(size_ + 2 * reach), chunk_lo(reach), chunk_size(size_);
+  ChunkStats& st = result_.stats;
+  // Stone components over the whole window: right for the window shrunk by H.
+  FlipSmallComponents(&window_, true, halo_, glm::ivec3(0), size, chunk_lo, chunk_size,
+                      &st.stone_pass);
+  // Air components over that shrunk window: right for the window shrunk by 2H, which
+  // is the chunk grown by M + 1.
+  FlipSmallComponents(&window_, false, halo_, glm::ivec3(halo_), size - 2 * halo_, chunk_lo,
+                      chunk_size, &st.air_pass);
+}
+
+void ChunkPipeline::OctreeAndFaces() {
+  const Occupancy occ{&window_, origin_};
+  // The chunk's octree (3.2): every stone voxel of the chunk inserted bottom-up
+  // (connectivity was settled by the cleanup, so there is no seed to fill from).
+  const int depth = std::countr_zero(static_cast<unsigned>(size_)) + 1;
+  Octree tree(depth);
+  for (int z = 0; z < size_; ++z)
+    for (int y = 0; y < size_; ++y)
+      for (int x = 0; x < size_; ++x) {
+        if (occ.Stone(chunk_lo_ + glm::ivec3(x, y, z))) tree.InsertStone(x, y, z);
+      }
+  tree.Trim();
+  const int band = margin_, s = size_;
+  tree.Refine([&](const OctreeNode& n, int ns) {
+    const int lo[3] = {n.x, n.y, n.z};
+    for (int a = 0; a < 3; ++a) {
+      if (lo[a] < band || lo[a] + ns > s - band) return true;
+    }
+    return false;
+  });
+  // Boundary faces: the air flood fill from every air leaf, the outside read from the
+  // shared classification.
+  std::vector<uint32_t> seeds;
+  for (uint32_t id : tree.Leaves()) {
+    if (tree.node(id).material == Material::kAir) seeds.push_back(id);
+  }
+  FloodFillAir(&tree, seeds, [&](const glm::ivec3& v) { return occ.Stone(chunk_lo_ + v); });
+  faces_ = CollectBoundaryFaces(tree, chunk_lo_);
+  own_faces_ = faces_.size();
+  result_.stats.faces = own_faces_;
+}
+
+void ChunkPipeline::Mesh() {
+  const Occupancy occ{&window_, origin_};
+  AddMarginFaces(occ, chunk_lo_, size_, margin_, &faces_);
+  BoundaryMeshStats mesh_stats;
+  lattice_ = BuildBoundaryMesh(faces_, occ, true, &mesh_stats, &triangle_face_);
+  result_.stats.tjunctions_split = mesh_stats.tjunctions_split;
+  mesh_ = lattice_.ToMesh();
+}
+
+void ChunkPipeline::SmoothAndNormals() {
+  const WorldSpec& spec = field_->world().spec();
+  const VertexAdjacency adjacency = BuildAdjacency(mesh_.triangles, mesh_.positions.size());
+  LaplacianSmooth(adjacency, spec.lambda, spec.smooth_iterations, &mesh_.positions);
+  normals_ = ComputeVertexNormals(mesh_);
+}
+
+void ChunkPipeline::EncodeAndHash() {
+  ChunkMesh& out = result_.mesh;
+  if (own_faces_ > 0) {
+    // The chunk's own triangles, vertices renumbered in canonical order.
+    remap_.assign(mesh_.positions.size(), UINT32_MAX);
+    used_.clear();
+    for (size_t t = 0; t < mesh_.triangles.size(); ++t) {
+      if (triangle_face_[t] >= own_faces_) continue;
+      for (uint32_t v : mesh_.triangles[t]) {
+        if (remap_[v] == UINT32_MAX) {
+          remap_[v] = 0;
+          used_.push_back(v);
+        }
+      }
+    }
+    std::sort(used_.begin(), used_.end());
+    const glm::i64vec3 origin_q = glm::i64vec3(chunk_lo_) * kPositionScale;
+    for (uint32_t v : used_) {
+      remap_[v] = static_cast<uint32_t>(out.positions.size());
+      const glm::dvec3& p = mesh_.positions[v];
+      const glm::i64vec3 q(std::llround(p.x * kPositionScale), std::llround(p.y * kPositionScale),
+                           std::llround(p.z * kPositionScale));
+      out.positions.push_back(glm::ivec3(q - origin_q));
+      out.normals.push_back(EncodeOctahedral(normals_[v]));
+      out.copies.push_back(lattice_.vertices[v].copy);
+      const glm::ivec3 local2 = lattice_.vertices[v].key2 - 2 * chunk_lo_;
+      uint8_t border = 0;
+      for (int a = 0; a < 3; ++a) {
+        if (local2[a] == 0) border |= static_cast<uint8_t>(1u << (2 * a));
+        if (local2[a] == 2 * size_) border |= static_cast<uint8_t>(1u << (2 * a + 1));
+      }
+      out.border.push_back(border);
+    }
+    for (size_t t = 0; t < mesh_.triangles.size(); ++t) {
+      if (triangle_face_[t] >= own_faces_) continue;
+      const Triangle& tri = mesh_.triangles[t];
+      out.triangles.push_back({remap_[tri[0]], remap_[tri[1]], remap_[tri[2]]});
+    }
+  }
+  result_.stats.triangles = out.triangles.size();
+  result_.hash = ChunkHash(out, kGeneratorVersion);
+}
+
+void ChunkPipeline::Run(const ChunkKey& key) {
+  PhaseClock clock;
+  PhaseSeconds wall, cpu;
+  Classify(key);
+  clock.Lap(&wall.classify, &cpu.classify);
+  Cleanup();
+  clock.Lap(&wall.cleanup, &cpu.cleanup);
+  OctreeAndFaces();
+  clock.Lap(&wall.octree, &cpu.octree);
+  if (has_faces()) {
+    Mesh();
+    clock.Lap(&wall.mesh, &cpu.mesh);
+    SmoothAndNormals();
+    clock.Lap(&wall.smooth, &cpu.smooth);
+  }
+  EncodeAndHash();
+  clock.Lap(&wall.encode, &cpu.encode);
+  result_.stats.wall = wall;
+  result_.stats.cpu = cpu;
+}
+
+}  // namespace cave

@@ -1,0 +1,76 @@
+// The chunk pipeline of chunk_generator.h split into its phases, over scratch buffers
+// that one thread reuses from chunk to chunk (no per-chunk heap churn once the buffers
+// have grown to a chunk's needs).
+//
+// Phases, in order (each requires the previous one on the same chunk):
+//   Classify        the raw classification of the chunk grown by the halo
+//   Cleanup         both component passes (component_cleanup.h)
+//   OctreeAndFaces  the chunk's boundary faces (octree, band refinement, air flood fill)
+//   Mesh            margin faces and the patched lattice mesh
+//   SmoothAndNormals  Laplacian smoothing and vertex normals of the extended mesh
+//   EncodeAndHash   the chunk's own triangles, canonical numbering, encoding and hash
+// A chunk without faces skips Mesh and SmoothAndNormals (has_faces() is false);
+// EncodeAndHash then hashes the empty mesh.
+//
+// Google Benchmark programs (tests/bench/chunk_phase_bench.cpp) time one phase by
+// copying a pipeline that has run the phases before it.
+//
+// Thread safety: one pipeline per thread; the field may be shared.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "common/chunk/chunk_generator.h"
+#include "common/mesh/mesh.h"
+#include "common/octree/voxel_grid.h"
+#include "common/surface/boundary_face.h"
+#include "common/surface/lattice_mesh.h"
+#include "common/world/world_field.h"
+
+namespace cave {
+
+class ChunkPipeline {
+ public:
+  // Keeps a reference to `field`, which must outlive the pipeline.
+  explicit ChunkPipeline(const WorldField& field) { Bind(field); }
+  // Serves `field` from now on (the buffers stay).
+  void Bind(const WorldField& field);
+
+  // Starts chunk `key`: resets the result and classifies its window.
+  void Classify(const ChunkKey& key);
+  void Cleanup();
+  void OctreeAndFaces();
+  bool has_faces() const { return own_faces_ > 0; }
+  void Mesh();
+  void SmoothAndNormals();
+  void EncodeAndHash();
+
+  // All phases with their wall and CPU seconds recorded in the result's stats.
+  void Run(const ChunkKey& key);
+
+  // The chunk after EncodeAndHash (moved out: call once per chunk).
+  GeneratedChunk TakeResult() { return std::move(result_); }
+  const GeneratedChunk& result() const { return result_; }
+  // The final classification (after Cleanup) and where its voxel (0, 0, 0) lies.
+  const VoxelGrid& window() const { return window_; }
+  const glm::ivec3& window_origin() const { return origin_; }
+
+ private:
+  const WorldField* field_;
+  int size_, margin_, halo_;
+  ChunkKey key_;
+  glm::ivec3 chunk_lo_{0}, origin_{0};
+  VoxelGrid window_;
+  std::vector<BoundaryFace> faces_;
+  size_t own_faces_ = 0;
+  std::vector<uint32_t> triangle_face_;
+  LatticeMesh lattice_;
+  cave::Mesh mesh_;
+  std::vector<glm::dvec3> normals_;
+  std::vector<uint32_t> remap_, used_;
+  GeneratedChunk result_;
+};
+
+}  // namespace cave
