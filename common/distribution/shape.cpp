@@ -1,43 +1,17 @@
 #include "common/distribution/shape.h"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 #include <limits>
 
 #include <glm/geometric.hpp>
 
+#include "common/distribution/shape_distance.h"
+
 namespace cave {
-namespace {
-
-struct DistanceVisitor {
-  const glm::dvec3& p;
-
-  double operator()(const Sphere& s) const { return glm::length(p - s.center) / s.radius; }
-  double operator()(const Ellipsoid& e) const { return glm::length((p - e.center) / e.radii); }
-  double operator()(const Box& b) const {
-    const glm::dvec3 d = glm::abs(p - b.center) / b.half_extents;
-    return std::max({d.x, d.y, d.z});
-  }
-  double operator()(const Cylinder& c) const {
-    assert(std::abs(glm::length(c.axis) - 1.0) < 1e-9);
-    const glm::dvec3 d = p - c.center;
-    const double axial = glm::dot(d, c.axis);
-    const double radial = glm::length(d - axial * c.axis);
-    return std::max(radial / c.radius, std::abs(axial) / c.half_length);
-  }
-  double operator()(const Capsule& c) const {
-    const glm::dvec3 ab = c.b - c.a;
-    const double len2 = glm::dot(ab, ab);
-    const double s = len2 > 0.0 ? std::clamp(glm::dot(p - c.a, ab) / len2, 0.0, 1.0) : 0.0;
-    return glm::length(p - (c.a + s * ab)) / c.radius;
-  }
-};
-
-}  // namespace
 
 double NormalisedDistance(const Shape& shape, const glm::dvec3& p) {
-  return std::visit(DistanceVisitor{p}, shape);
+  return std::visit([&](const auto& s) { return ShapeDistance(s, p); }, shape);
 }
 
 glm::dvec3 CorePoint(const Shape& shape) {

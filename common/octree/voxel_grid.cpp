@@ -6,26 +6,23 @@
 
 namespace cave {
 
-VoxelGrid::VoxelGrid(int nx, int ny, int nz, bool stone)
-    : nx_(nx), ny_(ny), nz_(nz), bits_((size() + 63) / 64, stone ? ~uint64_t{0} : 0) {
+VoxelGrid::VoxelGrid(int nx, int ny, int nz, bool stone) {
+  Assign(nx, ny, nz, stone);
+}
+
+void VoxelGrid::Assign(int nx, int ny, int nz, bool stone) {
   assert(nx > 0 && ny > 0 && nz > 0);
-  if (stone && size() % 64 != 0) bits_.back() &= (uint64_t{1} << (size() % 64)) - 1;
-}
-
-bool VoxelGrid::Get(int x, int y, int z) const {
-  assert(InBounds(x, y, z));
-  const size_t i = Index(x, y, z);
-  return (bits_[i >> 6] >> (i & 63)) & 1;
-}
-
-void VoxelGrid::Set(int x, int y, int z, bool stone) {
-  assert(InBounds(x, y, z));
-  const size_t i = Index(x, y, z);
-  const uint64_t mask = uint64_t{1} << (i & 63);
-  if (stone) {
-    bits_[i >> 6] |= mask;
-  } else {
-    bits_[i >> 6] &= ~mask;
+  nx_ = nx;
+  ny_ = ny;
+  nz_ = nz;
+  words_per_row_ = (nx + 63) / 64;
+  bits_.assign(
+      static_cast<size_t>(ny) * static_cast<size_t>(nz) * static_cast<size_t>(words_per_row_),
+      stone ? ~uint64_t{0} : 0);
+  if (stone && nx % 64 != 0) {
+    const uint64_t last = (uint64_t{1} << (nx % 64)) - 1;
+    for (size_t w = static_cast<size_t>(words_per_row_) - 1; w < bits_.size(); w += words_per_row_)
+      bits_[w] = last;
   }
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/distribution/bias.h"
+#include "common/distribution/shape_distance.h"
 #include "common/speleothem/speleothem_field.h"
 
 namespace cave {
@@ -13,6 +14,10 @@ namespace {
 // (relative 1e-16 on values of order 1..1e4) and far below any decision that matters.
 constexpr double kSlack = 1e-9;
 
+constexpr int kBrick = RawBrick::kSize;
+// Blocks of kBlock^3 tile a brick; each is decided from bounds or split (8, 4, 2, 1).
+constexpr int kBlock = 8;
+
 double Remap(double t, double core) {
   return std::max(0.0, t - core) / (1.0 - core);
 }
@@ -21,28 +26,78 @@ Aabb VoxelBoxMetres(const glm::ivec3& lo, const glm::ivec3& size, double voxel_s
   return {glm::dvec3(lo) * voxel_size, glm::dvec3(lo + size) * voxel_size};
 }
 
+// ORs the 32 bits of `bits` (bit i = voxel x0 + i) into a padded grid row of nx voxels
+// whose bit 0 is voxel 0; bits outside [0, nx) are dropped by the caller's final mask,
+// those below 0 here.
+void OrBits(uint64_t* row, int words, int x0, uint32_t bits) {
+  uint64_t v = bits;
+  if (x0 < 0) {
+    v >>= -x0;
+    x0 = 0;
+  }
+  const int w = x0 >> 6, shift = x0 & 63;
+  if (w >= words) return;
+  row[w] |= v << shift;
+  if (shift > 32 && w + 1 < words) row[w + 1] |= v >> (64 - shift);
+}
+
 }  // namespace
 
-WorldField::WorldField(const World& world)
+// A candidate primitive of one brick, with what the block tests need resolved once.
+struct BrickCandidate {
+  uint32_t index;  // into World::primitives()
+  const WorldPrimitive* prim;
+  Aabb box;
+  double lipschitz;
+};
+
+// The state of one brick's classification.
+struct WorldField::BrickWork {
+  glm::ivec3 lo{0};  // world voxel of brick voxel (0, 0, 0)
+  std::array<uint32_t, RawBrick::kRows>* rows = nullptr;
+  ClassifyStats* stats = nullptr;
+  std::vector<BrickCandidate> candidates;
+  // Nested candidate lists (indices into `candidates`): each block appends its own
+  // after its parent's and drops it when done.
+  std::vector<uint32_t> lists;
+  // Voxels left for the noise (structure of arrays, for a batch noise call): centre in
+  // metres, t, brick-local voxel, and the 2^3 block's candidate list for the speleothem
+  // test (a range of pending_lists).
+  std::vector<double> px, py, pz, t, noise;
+  std::vector<glm::ivec3> voxel;
+  std::vector<uint32_t> list_begin, list_end;
+  std::vector<uint32_t> pending_lists;
+
+  void Set(const glm::ivec3& world_voxel) {
+    const glm::ivec3 l = world_voxel - lo;
+    (*rows)[l.y + kBrick * l.z] |= 1u << l.x;
+  }
+  void Fill(const glm::ivec3& block_lo, int size) {
+    const glm::ivec3 l = block_lo - lo;
+    const uint32_t mask = ((1u << size) - 1) << l.x;  // size <= kBlock
+    for (int z = l.z; z < l.z + size; ++z)
+      for (int y = l.y; y < l.y + size; ++y) (*rows)[y + kBrick * z] |= mask;
+  }
+};
+
+WorldField::WorldField(const World& world, size_t brick_cache_bytes)
     : world_(world),
       noise_(NoiseParams{world.spec().noise.kind, world.spec().seed, world.spec().noise.frequency,
                          world.spec().noise.octaves}),
-      voxel_size_(world.spec().voxel_size) {}
+      voxel_size_(world.spec().voxel_size),
+      cache_(std::make_unique<BrickCache>(brick_cache_bytes)) {}
 
-double WorldField::DistanceAt(const glm::dvec3& p, const std::vector<uint32_t>& candidates) const {
-  double t = 1.0;
-  for (uint32_t i : candidates) {
-    const WorldPrimitive& prim = world_.primitives()[i];
-    t = std::min(t, Remap(NormalisedDistance(prim.shape, p), prim.core));
-  }
-  return t;
-}
+WorldField::~WorldField() = default;
 
 bool WorldField::EvaluateVoxel(const glm::ivec3& v, const std::vector<uint32_t>& candidates,
                                ClassifyStats* stats) const {
   ++stats->voxel_samples;
   const glm::dvec3 p = (glm::dvec3(v) + 0.5) * voxel_size_;
-  const double t = DistanceAt(p, candidates);
+  double t = 1.0;
+  for (uint32_t i : candidates) {
+    const WorldPrimitive& prim = world_.primitives()[i];
+    t = std::min(t, Remap(NormalisedDistance(prim.shape, p), prim.core));
+  }
   if (t >= 1.0) return true;
   ++stats->noise_samples;
   if (Bias(t, world_.spec().bias) > noise_.Sample(p)) return true;
@@ -63,48 +118,86 @@ bool WorldField::IsStone(const glm::ivec3& voxel) const {
   return EvaluateVoxel(voxel, candidates, &unused);
 }
 
-void WorldField::ClassifyBlock(const glm::ivec3& lo, int size,
-                               const std::vector<uint32_t>& candidates, const glm::ivec3& grid_lo,
-                               VoxelGrid* grid, ClassifyStats* stats) const {
-  const glm::ivec3 g = lo - grid_lo;
-  if (size == 1) {
-    if (grid->InBounds(g.x, g.y, g.z))
-      grid->Set(g.x, g.y, g.z, EvaluateVoxel(lo, candidates, stats));
-    return;
+void WorldField::EvaluateVoxels(const glm::ivec3& lo, size_t cand_begin, size_t cand_end,
+                                BrickWork* work) const {
+  // The 2^3 voxels of the block at lo, as IsStone decides each: t from every candidate
+  // of the block (the shape type resolved once per candidate), then the noise later.
+  glm::dvec3 p[8];
+  double t[8];
+  for (int k = 0; k < 8; ++k) {
+    const glm::ivec3 v = lo + glm::ivec3(k & 1, (k >> 1) & 1, (k >> 2) & 1);
+    p[k] = (glm::dvec3(v) + 0.5) * voxel_size_;
+    t[k] = 1.0;
   }
+  for (size_t c = cand_begin; c < cand_end; ++c) {
+    const WorldPrimitive& prim = *work->candidates[work->lists[c]].prim;
+    const double core = prim.core;
+    std::visit(
+        [&](const auto& shape) {
+          for (int k = 0; k < 8; ++k)
+            t[k] = std::min(t[k], Remap(ShapeDistance(shape, p[k]), core));
+        },
+        prim.shape);
+  }
+  work->stats->voxel_samples += 8;
+  bool listed = false;
+  for (int k = 0; k < 8; ++k) {
+    const glm::ivec3 v = lo + glm::ivec3(k & 1, (k >> 1) & 1, (k >> 2) & 1);
+    if (t[k] >= 1.0) {
+      work->Set(v);
+      continue;
+    }
+    if (!listed) {
+      listed = true;
+      work->list_begin.push_back(static_cast<uint32_t>(work->pending_lists.size()));
+      for (size_t c = cand_begin; c < cand_end; ++c)
+        work->pending_lists.push_back(work->candidates[work->lists[c]].index);
+      work->list_end.push_back(static_cast<uint32_t>(work->pending_lists.size()));
+    } else {
+      work->list_begin.push_back(work->list_begin.back());
+      work->list_end.push_back(work->list_end.back());
+    }
+    work->px.push_back(p[k].x);
+    work->py.push_back(p[k].y);
+    work->pz.push_back(p[k].z);
+    work->t.push_back(t[k]);
+    work->voxel.push_back(v);
+  }
+}
+
+void WorldField::ClassifyBlock(const glm::ivec3& lo, int size, size_t cand_begin, size_t cand_end,
+                               BrickWork* work) const {
+  ClassifyStats* stats = work->stats;
   // Only the primitives whose bounds meet this block can bring t below 1 in it.
   const Aabb box = VoxelBoxMetres(lo, glm::ivec3(size), voxel_size_);
-  std::vector<uint32_t> near;
-  for (uint32_t i : candidates) {
-    glm::dvec3 plo, phi;
-    ShapeBounds(world_.primitives()[i].shape, &plo, &phi);
-    if (box.Intersects(Aabb{plo, phi})) near.push_back(i);
+  const size_t near_begin = work->lists.size();
+  for (size_t c = cand_begin; c < cand_end; ++c) {
+    const uint32_t k = work->lists[c];
+    if (box.Intersects(work->candidates[k].box)) work->lists.push_back(k);
   }
+  const size_t near_end = work->lists.size();
+  const auto done = [&] { work->lists.resize(near_begin); };
   auto fill = [&](bool stone) {
     ++stats->blocks_decided;
-    for (int z = 0; z < size; ++z)
-      for (int y = 0; y < size; ++y)
-        for (int x = 0; x < size; ++x) {
-          if (grid->InBounds(g.x + x, g.y + y, g.z + z))
-            grid->Set(g.x + x, g.y + y, g.z + z, stone);
-        }
+    if (stone) work->Fill(lo, size);
+    done();
   };
-  if (near.empty()) return fill(true);
+  if (near_begin == near_end) return fill(true);
   // Bounds of t over the block's voxel centres: within r of the block's centre.
   const glm::dvec3 centre = (glm::dvec3(lo) + 0.5 * size) * voxel_size_;
   const double r = 0.5 * (size - 1) * voxel_size_ * std::sqrt(3.0) * (1.0 + kSlack);
   double t_lo = 1.0, t_hi = 1.0;
-  for (uint32_t i : near) {
-    const WorldPrimitive& prim = world_.primitives()[i];
-    const double t = NormalisedDistance(prim.shape, centre);
-    const double reach = NormalisedDistanceLipschitz(prim.shape) * r;
-    t_lo = std::min(t_lo, Remap(t - reach - kSlack, prim.core));
-    t_hi = std::min(t_hi, Remap(t + reach + kSlack, prim.core));
+  for (size_t c = near_begin; c < near_end; ++c) {
+    const BrickCandidate& cand = work->candidates[work->lists[c]];
+    const double t = NormalisedDistance(cand.prim->shape, centre);
+    const double reach = cand.lipschitz * r;
+    t_lo = std::min(t_lo, Remap(t - reach - kSlack, cand.prim->core));
+    t_hi = std::min(t_hi, Remap(t + reach + kSlack, cand.prim->core));
   }
   if (t_lo >= 1.0) return fill(true);  // outside every primitive: rock, no noise
   bool formations = false;
-  for (uint32_t i : near) {
-    const SpeleothemField* f = world_.Speleothems(i);
+  for (size_t c = near_begin; c < near_end; ++c) {
+    const SpeleothemField* f = world_.Speleothems(work->candidates[work->lists[c]].index);
     formations = formations ||
                  (f != nullptr &&
                   f->AnyFormation(glm::ivec2(lo.x, lo.z), glm::ivec2(lo.x + size, lo.z + size)));
@@ -118,32 +211,108 @@ void WorldField::ClassifyBlock(const glm::ivec3& lo, int size,
   if (Bias(std::max(t_lo, 0.0), b) - kSlack > n + spread) return fill(true);
   if (!formations && Bias(std::min(t_hi, 1.0), b) + kSlack < n - spread) return fill(false);
   const int half = size / 2;
-  for (int c = 0; c < 8; ++c) {
-    const glm::ivec3 o(c & 1, (c >> 1) & 1, (c >> 2) & 1);
-    ClassifyBlock(lo + o * half, half, near, grid_lo, grid, stats);
+  if (half == 1) {
+    EvaluateVoxels(lo, near_begin, near_end, work);
+  } else {
+    for (int c = 0; c < 8; ++c) {
+      const glm::ivec3 o(c & 1, (c >> 1) & 1, (c >> 2) & 1);
+      ClassifyBlock(lo + o * half, half, near_begin, near_end, work);
+    }
   }
+  done();
+}
+
+void WorldField::ResolvePending(BrickWork* work) const {
+  const size_t n = work->t.size();
+  work->stats->noise_samples += n;
+  // The batch noise call: one kernel over every undecided voxel of the brick.
+  work->noise.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    work->noise[i] = noise_.Sample(glm::dvec3(work->px[i], work->py[i], work->pz[i]));
+  }
+  const double b = world_.spec().bias;
+  for (size_t i = 0; i < n; ++i) {
+    bool stone = Bias(work->t[i], b) > work->noise[i];
+    // Fig. 5.4: air by the original rule may still belong to a formation. Fields work
+    // in voxel-lattice units.
+    const glm::dvec3 lattice = glm::dvec3(work->voxel[i]) + 0.5;
+    for (uint32_t k = work->list_begin[i]; !stone && k < work->list_end[i]; ++k) {
+      const SpeleothemField* f = world_.Speleothems(work->pending_lists[k]);
+      stone = f != nullptr && f->IsStone(lattice);
+    }
+    if (stone) work->Set(work->voxel[i]);
+  }
+}
+
+RawBrick WorldField::ClassifyBrick(const glm::ivec3& key, ClassifyStats* stats) const {
+  RawBrick brick;
+  BrickWork work;
+  work.lo = key * kBrick;
+  work.stats = stats;
+  std::vector<uint32_t> near;
+  world_.PrimitivesNear(VoxelBoxMetres(work.lo, glm::ivec3(kBrick), voxel_size_), &near);
+  stats->classified_voxels += uint64_t{kBrick} * kBrick * kBrick;
+  if (near.empty()) {
+    stats->blocks_decided += (kBrick / kBlock) * (kBrick / kBlock) * (kBrick / kBlock);
+    brick.kind = RawBrick::Kind::kAllStone;
+    return brick;
+  }
+  for (uint32_t i : near) {
+    const WorldPrimitive& prim = world_.primitives()[i];
+    BrickCandidate c{i, &prim, {}, NormalisedDistanceLipschitz(prim.shape)};
+    ShapeBounds(prim.shape, &c.box.lo, &c.box.hi);
+    work.candidates.push_back(c);
+    work.lists.push_back(static_cast<uint32_t>(work.lists.size()));
+  }
+  brick.rows = std::make_unique<std::array<uint32_t, RawBrick::kRows>>();
+  brick.rows->fill(0);
+  work.rows = brick.rows.get();
+  const size_t n = work.lists.size();
+  for (int z = 0; z < kBrick; z += kBlock)
+    for (int y = 0; y < kBrick; y += kBlock)
+      for (int x = 0; x < kBrick; x += kBlock) {
+        ClassifyBlock(work.lo + glm::ivec3(x, y, z), kBlock, 0, n, &work);
+      }
+  ResolvePending(&work);
+  brick.Compact();
+  return brick;
 }
 
 void WorldField::Classify(const glm::ivec3& lo, const glm::ivec3& size, VoxelGrid* grid,
                           ClassifyStats* stats) const {
   ClassifyStats local;
-  *grid = VoxelGrid(size.x, size.y, size.z, true);
+  grid->Assign(size.x, size.y, size.z, false);
   local.voxels = static_cast<uint64_t>(size.x) * size.y * size.z;
-  local.classified_voxels = local.voxels;
-  std::vector<uint32_t> candidates;
-  world_.PrimitivesNear(VoxelBoxMetres(lo, size, voxel_size_), &candidates);
-  // Aligned blocks of kBlock^3 cover the box; each is decided or split.
-  constexpr int kBlock = 8;
-  auto align_down = [](int v) {
-    return v >= 0 ? v / kBlock * kBlock : -((-v + kBlock - 1) / kBlock) * kBlock;
+  // The bricks meeting the box (>> floors: C++20 shifts of negative ints are arithmetic).
+  const glm::ivec3 b0(lo.x >> 5, lo.y >> 5, lo.z >> 5);
+  const glm::ivec3 hi = lo + size - 1;
+  const glm::ivec3 nb = glm::ivec3(hi.x >> 5, hi.y >> 5, hi.z >> 5) - b0 + 1;
+  static_assert(kBrick == 32, "the shifts above assume 32-voxel bricks");
+  std::vector<std::shared_ptr<const RawBrick>> bricks(static_cast<size_t>(nb.x) * nb.y * nb.z);
+  const BrickCache::Compute compute = [&](const glm::ivec3& key) {
+    return ClassifyBrick(key, &local);
   };
-  const glm::ivec3 first(align_down(lo.x), align_down(lo.y), align_down(lo.z));
-  const glm::ivec3 end = lo + size;
-  for (int z = first.z; z < end.z; z += kBlock)
-    for (int y = first.y; y < end.y; y += kBlock)
-      for (int x = first.x; x < end.x; x += kBlock) {
-        ClassifyBlock(glm::ivec3(x, y, z), kBlock, candidates, lo, grid, &local);
+  for (int z = 0; z < nb.z; ++z)
+    for (int y = 0; y < nb.y; ++y)
+      for (int x = 0; x < nb.x; ++x) {
+        bool computed = false;
+        bricks[x + nb.x * (y + nb.y * z)] =
+            cache_->Get(b0 + glm::ivec3(x, y, z), compute, &computed);
       }
+  const int words = grid->words_per_row();
+  const uint64_t last_mask = size.x % 64 == 0 ? ~uint64_t{0} : (uint64_t{1} << (size.x % 64)) - 1;
+  for (int z = 0; z < size.z; ++z) {
+    const int wz = lo.z + z, bz = (wz >> 5) - b0.z, lz = wz & 31;
+    for (int y = 0; y < size.y; ++y) {
+      const int wy = lo.y + y, by = (wy >> 5) - b0.y, ly = wy & 31;
+      uint64_t* row = grid->MutableRow(y, z);
+      for (int bx = 0; bx < nb.x; ++bx) {
+        const uint32_t bits = bricks[bx + nb.x * (by + nb.y * bz)]->Row(ly, lz);
+        if (bits != 0) OrBits(row, words, (b0.x + bx) * kBrick - lo.x, bits);
+      }
+      row[words - 1] &= last_mask;
+    }
+  }
   if (stats != nullptr) {
     stats->voxels += local.voxels;
     stats->classified_voxels += local.classified_voxels;

@@ -16,16 +16,28 @@
 // a block decision differ from the per-voxel rule: Classify() and IsStone() agree bit
 // for bit (tested).
 //
-// Thread safety: immutable; any number of threads may classify at once.
+// Classify() assembles its box from 32^3 bricks (brick_cache.h) that the field keeps in
+// a shared cache, so a process classifies each brick about once however many chunk jobs
+// ask for it. A brick is classified in one pass: its 8^3 blocks are decided or split
+// from bounds, the voxels left are evaluated eight at a time per candidate primitive
+// (the shape type resolved once per 2^3 block, not per voxel), and the noise of all the
+// brick's undecided voxels is sampled in one batch (SampleVoxelNoise: a batch noise
+// kernel plugs in there).
+//
+// Thread safety: logically immutable; any number of threads may classify at once (the
+// brick cache is internally synchronised).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <glm/vec3.hpp>
 
 #include "common/noise/fractal_noise.h"
 #include "common/octree/voxel_grid.h"
+#include "common/world/brick_cache.h"
 #include "common/world/world.h"
 
 namespace cave {
@@ -42,30 +54,45 @@ struct ClassifyStats {
 
 class WorldField {
  public:
+  // Default budget of the brick cache: 64 MiB hold 16384 mixed bricks, over 500 million
+  // voxels, far more than the halo of any region in flight.
+  static constexpr size_t kDefaultBrickCacheBytes = size_t{64} << 20;
+
   // Keeps a reference to `world`, which must outlive the field.
-  explicit WorldField(const World& world);
+  explicit WorldField(const World& world, size_t brick_cache_bytes = kDefaultBrickCacheBytes);
+  ~WorldField();
 
   // The raw material (before cleanup) of one voxel; true for stone.
   bool IsStone(const glm::ivec3& voxel) const;
 
-  // Classifies the voxel box [lo, lo + size) into *grid (resized to size; grid voxel
-  // (0, 0, 0) is world voxel lo). Adds to *stats if given.
+  // Classifies the voxel box [lo, lo + size) into *grid (resized to size, storage
+  // reused; grid voxel (0, 0, 0) is world voxel lo), from cached bricks where it can.
+  // Adds to *stats if given (classified_voxels: the voxels of the bricks this call
+  // computed).
   void Classify(const glm::ivec3& lo, const glm::ivec3& size, VoxelGrid* grid,
                 ClassifyStats* stats = nullptr) const;
 
+  // The raw brick at brick coordinates `key` (voxels [32 * key, 32 * key + 32)),
+  // computed now, bypassing the cache. Adds to *stats.
+  RawBrick ClassifyBrick(const glm::ivec3& key, ClassifyStats* stats) const;
+
+  BrickCacheStats brick_cache_stats() const { return cache_->stats(); }
   const World& world() const { return world_; }
 
  private:
-  struct Candidates;
+  struct BrickWork;
   bool EvaluateVoxel(const glm::ivec3& v, const std::vector<uint32_t>& candidates,
                      ClassifyStats* stats) const;
-  void ClassifyBlock(const glm::ivec3& lo, int size, const std::vector<uint32_t>& candidates,
-                     const glm::ivec3& grid_lo, VoxelGrid* grid, ClassifyStats* stats) const;
-  double DistanceAt(const glm::dvec3& p, const std::vector<uint32_t>& candidates) const;
+  void ClassifyBlock(const glm::ivec3& lo, int size, size_t cand_begin, size_t cand_end,
+                     BrickWork* work) const;
+  void EvaluateVoxels(const glm::ivec3& lo, size_t cand_begin, size_t cand_end,
+                      BrickWork* work) const;
+  void ResolvePending(BrickWork* work) const;
 
   const World& world_;
   FractalNoise noise_;
   double voxel_size_;
+  std::unique_ptr<BrickCache> cache_;
 };
 
 }  // namespace cave

@@ -1,5 +1,8 @@
 #include "common/world/world_field.h"
 
+#include <map>
+#include <tuple>
+
 #include <gtest/gtest.h>
 
 #include "common/noise/prng.h"
@@ -37,8 +40,9 @@ TEST(WorldField, BlockDecisionsAgreeWithThePerVoxelRule) {
 TEST(WorldField, RockAndChamberCoresCostNoNoise) {
   WorldSpec spec = TwoChamberSpec();
   spec.speleothems.reset();
-  // A big chamber with a wide air core.
-  spec.primitives.push_back({Sphere{glm::dvec3(100.0, 0.0, 0.0), 30.0}, 0.6, true, 3});
+  // A big chamber with a wide air core: 60 m radius, the inner 36 m certainly air, so
+  // that whole 16 m bricks (brick_cache.h) fit in the core.
+  spec.primitives.push_back({Sphere{glm::dvec3(100.0, 0.0, 0.0), 60.0}, 0.6, true, 3});
   const World world = MustBuild(spec);
   const WorldField field(world);
   VoxelGrid grid;
@@ -48,13 +52,65 @@ TEST(WorldField, RockAndChamberCoresCostNoNoise) {
   EXPECT_EQ(rock.voxel_samples, 0u);
   EXPECT_EQ(grid.CountStone(), grid.size());
   ClassifyStats core;
-  field.Classify(glm::ivec3(184, -16, -16), glm::ivec3(32), &grid, &core);  // the core
+  field.Classify(glm::ivec3(192, -32, -32), glm::ivec3(32), &grid, &core);  // the core
   EXPECT_EQ(core.noise_samples, 0u);
   EXPECT_EQ(grid.CountStone(), 0u);
   ClassifyStats wall;
-  field.Classify(glm::ivec3(136, -16, -16), glm::ivec3(32), &grid, &wall);  // across the wall
+  field.Classify(glm::ivec3(96, -16, -16), glm::ivec3(32), &grid, &wall);  // across the wall
   EXPECT_GT(wall.noise_samples, 0u);
-  EXPECT_LT(wall.voxel_samples, grid.size());  // still, blocks were decided from bounds
+  EXPECT_LT(wall.voxel_samples, wall.classified_voxels);  // still, blocks were decided
+}
+
+TEST(WorldField, CachedBricksGiveTheSameClassificationAndAreClassifiedOnce) {
+  const World world = MustBuild(TwoChamberSpec());
+  const WorldField field(world);
+  const glm::ivec3 lo(-21, -13, -7), size(74, 50, 61);
+  VoxelGrid first, second;
+  ClassifyStats a, b;
+  field.Classify(lo, size, &first, &a);
+  field.Classify(lo, size, &second, &b);
+  EXPECT_EQ(first, second);
+  EXPECT_GT(a.classified_voxels, 0u);
+  EXPECT_EQ(b.classified_voxels, 0u);  // every brick came from the cache
+  EXPECT_EQ(b.noise_samples, 0u);
+  // A field with no cache budget recomputes, and agrees.
+  const WorldField uncached(world, 0);
+  VoxelGrid third;
+  ClassifyStats c;
+  uncached.Classify(lo, size, &third, &c);
+  EXPECT_EQ(first, third);
+  EXPECT_EQ(c.classified_voxels, a.classified_voxels);
+  // Boxes at every offset to the bricks and wider than a word: the same bits as the
+  // bricks themselves.
+  std::map<std::tuple<int, int, int>, RawBrick> bricks;
+  for (int trial = 0; trial < 16; ++trial) {
+    const glm::ivec3 blo(-45 + 11 * trial, 3 - trial, 2 * trial - 20), bsize(60 + 5 * trial, 9, 7);
+    VoxelGrid box;
+    field.Classify(blo, bsize, &box);
+    size_t wrong = 0;
+    for (int z = 0; z < bsize.z; ++z)
+      for (int y = 0; y < bsize.y; ++y)
+        for (int x = 0; x < bsize.x; ++x) {
+          const glm::ivec3 v = blo + glm::ivec3(x, y, z);
+          const std::tuple<int, int, int> key(v.x >> 5, v.y >> 5, v.z >> 5);
+          if (!bricks.count(key)) {
+            ClassifyStats unused;
+            bricks.emplace(key,
+                           field.ClassifyBrick(glm::ivec3(v.x >> 5, v.y >> 5, v.z >> 5), &unused));
+          }
+          const RawBrick& brick = bricks.at(key);
+          wrong += box.Get(x, y, z) != (((brick.Row(v.y & 31, v.z & 31) >> (v.x & 31)) & 1) != 0);
+        }
+    EXPECT_EQ(wrong, 0u) << "trial " << trial;
+  }
+  // And voxel by voxel, the reference rule.
+  size_t differences = 0;
+  for (int z = 0; z < size.z; ++z)
+    for (int y = 0; y < size.y; ++y)
+      for (int x = 0; x < size.x; ++x) {
+        differences += first.Get(x, y, z) != field.IsStone(lo + glm::ivec3(x, y, z));
+      }
+  EXPECT_EQ(differences, 0u);
 }
 
 }  // namespace
