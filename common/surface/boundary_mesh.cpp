@@ -4,9 +4,9 @@
 #include <array>
 #include <cassert>
 #include <cstdlib>
-#include <tuple>
 
 #include <glm/common.hpp>
+#include <glm/vector_relational.hpp>
 
 #include "common/surface/corner_fans.h"
 #include "common/surface/crack_patch.h"
@@ -16,44 +16,54 @@ namespace {
 
 using TriangleKeys = std::array<SurfaceVertex, 3>;
 
-// Face corners sorted three ways, one per axis, so that the corners lying on any
-// axis-parallel lattice line come out as one sorted run.
+// The lattice points where some face has a corner, as a bitmap over their bounding box
+// (one bit per point; for a chunk and its margin about 41^3 bits, for a single model of
+// N^3 voxels (N + 1)^3 bits, the size of its own voxel grid): building it and asking a
+// point are O(1), so the edge search costs only the points of each edge.
 class CornerIndex {
  public:
-  explicit CornerIndex(std::vector<glm::ivec3> corners) {
-    for (int axis = 0; axis < 3; ++axis) {
-      by_axis_[axis] = corners;
-      std::sort(by_axis_[axis].begin(), by_axis_[axis].end(), Less{axis});
-      by_axis_[axis].erase(std::unique(by_axis_[axis].begin(), by_axis_[axis].end()),
-                           by_axis_[axis].end());
+  explicit CornerIndex(const std::vector<glm::ivec3>& corners) {
+    if (corners.empty()) return;
+    lo_ = hi_ = corners.front();
+    for (const glm::ivec3& p : corners) {
+      lo_ = glm::min(lo_, p);
+      hi_ = glm::max(hi_, p);
     }
+    dims_ = hi_ - lo_ + 1;
+    bits_.assign((static_cast<size_t>(dims_.x) * dims_.y * dims_.z + 63) / 64, 0);
+    for (const glm::ivec3& p : corners) {
+      const size_t i = Index(p);
+      bits_[i >> 6] |= uint64_t{1} << (i & 63);
+    }
+  }
+
+  bool Has(const glm::ivec3& p) const {
+    if (bits_.empty() || glm::any(glm::lessThan(p, lo_)) || glm::any(glm::greaterThan(p, hi_)))
+      return false;
+    const size_t i = Index(p);
+    return (bits_[i >> 6] >> (i & 63)) & 1;
   }
 
   // Coordinates along `axis` of the corners on the line through p parallel to `axis`,
   // strictly between lo and hi, ascending.
   void OnLine(const glm::ivec3& p, int axis, int lo, int hi, std::vector<int>* out) const {
     out->clear();
-    const std::vector<glm::ivec3>& v = by_axis_[axis];
-    glm::ivec3 first = p;
-    first[axis] = lo + 1;
-    for (auto it = std::lower_bound(v.begin(), v.end(), first, Less{axis}); it != v.end(); ++it) {
-      if ((*it)[(axis + 1) % 3] != p[(axis + 1) % 3] ||
-          (*it)[(axis + 2) % 3] != p[(axis + 2) % 3] || (*it)[axis] >= hi) {
-        break;
-      }
-      out->push_back((*it)[axis]);
+    glm::ivec3 q = p;
+    for (int c = lo + 1; c < hi; ++c) {
+      q[axis] = c;
+      if (Has(q)) out->push_back(c);
     }
   }
 
  private:
-  struct Less {
-    int axis;
-    bool operator()(const glm::ivec3& a, const glm::ivec3& b) const {
-      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
-      return std::tie(a[u], a[v], a[axis]) < std::tie(b[u], b[v], b[axis]);
-    }
-  };
-  std::array<std::vector<glm::ivec3>, 3> by_axis_;
+  size_t Index(const glm::ivec3& p) const {
+    const glm::ivec3 d = p - lo_;
+    return static_cast<size_t>(d.x) +
+           static_cast<size_t>(dims_.x) *
+               (static_cast<size_t>(d.y) + static_cast<size_t>(dims_.y) * d.z);
+  }
+  glm::ivec3 lo_{0}, hi_{0}, dims_{0};
+  std::vector<uint64_t> bits_;
 };
 
 class FaceMesher {
@@ -190,7 +200,7 @@ LatticeMesh BuildBoundaryMesh(const std::vector<BoundaryFace>& faces, const Occu
   for (const BoundaryFace& f : faces) {
     for (const glm::ivec3& p : FaceMesher::Corners(f)) corner_points.push_back(p);
   }
-  const CornerIndex corners(std::move(corner_points));
+  const CornerIndex corners(corner_points);
   FaceMesher mesher(occupancy, &corners, &local_stats);
 
   std::vector<TriangleKeys> keyed;
@@ -201,19 +211,50 @@ LatticeMesh BuildBoundaryMesh(const std::vector<BoundaryFace>& faces, const Occu
     if (triangle_face != nullptr) triangle_face->resize(keyed.size(), static_cast<uint32_t>(i));
   }
 
-  // Canonical numbering: vertices sorted by (key, copy).
+  // Canonical numbering: vertices sorted by (key, copy). Every key lies within the
+  // corners' bounding box (edge midpoints between two corners), so (key - 2 * lo, copy)
+  // packs into one integer whose order is that of SurfaceVertex: x, y, z, copy.
   LatticeMesh mesh;
-  mesh.vertices.reserve(keyed.size());
-  for (const TriangleKeys& t : keyed) mesh.vertices.insert(mesh.vertices.end(), t.begin(), t.end());
-  std::sort(mesh.vertices.begin(), mesh.vertices.end());
-  mesh.vertices.erase(std::unique(mesh.vertices.begin(), mesh.vertices.end()), mesh.vertices.end());
-  auto index_of = [&](const SurfaceVertex& v) {
-    return static_cast<uint32_t>(std::lower_bound(mesh.vertices.begin(), mesh.vertices.end(), v) -
-                                 mesh.vertices.begin());
+  glm::ivec3 lo2(0);
+  if (!corner_points.empty()) {
+    lo2 = corner_points.front();
+    for (const glm::ivec3& p : corner_points) lo2 = glm::min(lo2, p);
+    lo2 *= 2;
+  }
+  constexpr int kCopyBits = 5, kCoordBits = 19;  // copies < 32; spans < 2^18 voxels
+  const auto pack = [&](const SurfaceVertex& v) {
+    const glm::ivec3 d = v.key2 - lo2;
+    assert(d.x >= 0 && d.y >= 0 && d.z >= 0 && d.x < (1 << kCoordBits) && d.y < (1 << kCoordBits) &&
+           d.z < (1 << kCoordBits) && v.copy < (1 << kCopyBits));
+    return (((static_cast<uint64_t>(d.x) << kCoordBits | static_cast<uint64_t>(d.y)) << kCoordBits |
+             static_cast<uint64_t>(d.z))
+            << kCopyBits) |
+           v.copy;
   };
-  mesh.triangles.reserve(keyed.size());
-  for (const TriangleKeys& t : keyed) {
-    mesh.triangles.push_back({index_of(t[0]), index_of(t[1]), index_of(t[2])});
+  std::vector<uint64_t> packed;
+  packed.reserve(3 * keyed.size());
+  for (const TriangleKeys& t : keyed)
+    for (const SurfaceVertex& v : t) packed.push_back(pack(v));
+  std::vector<uint64_t> unique = packed;
+  std::sort(unique.begin(), unique.end());
+  unique.erase(std::unique(unique.begin(), unique.end()), unique.end());
+  mesh.vertices.resize(unique.size());
+  constexpr uint64_t kCoordMask = (uint64_t{1} << kCoordBits) - 1;
+  for (size_t i = 0; i < unique.size(); ++i) {
+    const uint64_t k = unique[i];
+    const glm::ivec3 d(static_cast<int>((k >> (kCopyBits + 2 * kCoordBits)) & kCoordMask),
+                       static_cast<int>((k >> (kCopyBits + kCoordBits)) & kCoordMask),
+                       static_cast<int>((k >> kCopyBits) & kCoordMask));
+    mesh.vertices[i] = SurfaceVertex{d + lo2, static_cast<uint8_t>(k & ((1u << kCopyBits) - 1))};
+  }
+  auto index_of = [&](uint64_t k) {
+    return static_cast<uint32_t>(std::lower_bound(unique.begin(), unique.end(), k) -
+                                 unique.begin());
+  };
+  mesh.triangles.resize(keyed.size());
+  for (size_t t = 0; t < keyed.size(); ++t) {
+    mesh.triangles[t] = {index_of(packed[3 * t]), index_of(packed[3 * t + 1]),
+                         index_of(packed[3 * t + 2])};
   }
   if (stats != nullptr) *stats = local_stats;
   return mesh;
