@@ -8,8 +8,7 @@
 #include <cmath>
 
 #include "common/chunk/chunk_encoding.h"
-#include "common/octree/flood_fill.h"
-#include "common/octree/octree.h"
+#include "common/chunk/chunk_faces.h"
 #include "common/surface/boundary_mesh.h"
 #include "common/surface/laplacian_smoothing.h"
 #include "common/surface/occupancy.h"
@@ -40,38 +39,6 @@ class PhaseClock {
   std::chrono::steady_clock::time_point wall_;
   double cpu_ = 0;
 };
-
-// Unit faces of the margin shell: every air voxel of the chunk grown by M, outside the
-// chunk, against each stone neighbour. They are what the neighbouring chunks have in
-// their finest band.
-void AddMarginFaces(const Occupancy& occ, const glm::ivec3& chunk_lo, int size, int margin,
-                    std::vector<BoundaryFace>* faces) {
-  const glm::ivec3 lo = chunk_lo - margin, hi = chunk_lo + size + margin;
-  const glm::ivec3 clo = chunk_lo, chi = chunk_lo + size;
-  for (int z = lo.z; z < hi.z; ++z)
-    for (int y = lo.y; y < hi.y; ++y)
-      for (int x = lo.x; x < hi.x; ++x) {
-        const glm::ivec3 v(x, y, z);
-        const bool inside =
-            x >= clo.x && y >= clo.y && z >= clo.z && x < chi.x && y < chi.y && z < chi.z;
-        if (inside || occ.Stone(v)) continue;
-        for (int axis = 0; axis < 3; ++axis) {
-          for (int side = -1; side <= 1; side += 2) {
-            glm::ivec3 w = v;
-            w[axis] += side;
-            if (!occ.Stone(w)) continue;
-            BoundaryFace f;
-            f.axis = static_cast<uint8_t>(axis);
-            f.plane = side > 0 ? v[axis] + 1 : v[axis];
-            f.u0 = v[(axis + 1) % 3];
-            f.v0 = v[(axis + 2) % 3];
-            f.size = 1;
-            f.normal_positive = side < 0;  // the air voxel is on the + side of the plane
-            faces->push_back(f);
-          }
-        }
-      }
-}
 
 }  // namespace
 
@@ -118,40 +85,16 @@ void ChunkPipeline::Cleanup() {
 }
 
 void ChunkPipeline::OctreeAndFaces() {
-  const Occupancy occ{&window_, origin_};
-  // The chunk's octree (3.2): every stone voxel of the chunk inserted bottom-up
-  // (connectivity was settled by the cleanup, so there is no seed to fill from).
-  const int depth = std::countr_zero(static_cast<unsigned>(size_)) + 1;
-  Octree tree(depth);
-  for (int z = 0; z < size_; ++z)
-    for (int y = 0; y < size_; ++y)
-      for (int x = 0; x < size_; ++x) {
-        if (occ.Stone(chunk_lo_ + glm::ivec3(x, y, z))) tree.InsertStone(x, y, z);
-      }
-  tree.Trim();
-  const int band = margin_, s = size_;
-  tree.Refine([&](const OctreeNode& n, int ns) {
-    const int lo[3] = {n.x, n.y, n.z};
-    for (int a = 0; a < 3; ++a) {
-      if (lo[a] < band || lo[a] + ns > s - band) return true;
-    }
-    return false;
-  });
-  // Boundary faces: the air flood fill from every air leaf, the outside read from the
-  // shared classification.
-  std::vector<uint32_t> seeds;
-  for (uint32_t id : tree.Leaves()) {
-    if (tree.node(id).material == Material::kAir) seeds.push_back(id);
-  }
-  FloodFillAir(&tree, seeds, [&](const glm::ivec3& v) { return occ.Stone(chunk_lo_ + v); });
-  faces_ = CollectBoundaryFaces(tree, chunk_lo_);
+  // Steps 3-4: the faces the chunk's octree and air flood fill would give, computed
+  // from the final classification directly (chunk_faces.h).
+  ChunkOwnFaces(window_, origin_, chunk_lo_, size_, margin_, &face_scratch_, &faces_);
   own_faces_ = faces_.size();
   result_.stats.faces = own_faces_;
 }
 
 void ChunkPipeline::Mesh() {
   const Occupancy occ{&window_, origin_};
-  AddMarginFaces(occ, chunk_lo_, size_, margin_, &faces_);
+  AddMarginFaces(window_, origin_, chunk_lo_, size_, margin_, &faces_);
   BoundaryMeshStats mesh_stats;
   lattice_ = BuildBoundaryMesh(faces_, occ, true, &mesh_stats, &triangle_face_);
   result_.stats.tjunctions_split = mesh_stats.tjunctions_split;

@@ -5,7 +5,8 @@
 // Phases, in order (each requires the previous one on the same chunk):
 //   Classify        the raw classification of the chunk grown by the halo
 //   Cleanup         both component passes (component_cleanup.h)
-//   OctreeAndFaces  the chunk's boundary faces (octree, band refinement, air flood fill)
+//   OctreeAndFaces  the chunk's boundary faces (as its octree with band refinement and
+//                   the air flood fill give them: chunk_faces.h)
 //   Mesh            margin faces and the patched lattice mesh
 //   SmoothAndNormals  Laplacian smoothing and vertex normals of the extended mesh
 //   EncodeAndHash   the chunk's own triangles, canonical numbering, encoding and hash
@@ -22,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "common/chunk/chunk_faces.h"
 #include "common/chunk/chunk_generator.h"
 #include "common/mesh/mesh.h"
 #include "common/octree/voxel_grid.h"
@@ -63,6 +65,7 @@ class ChunkPipeline {
   ChunkKey key_;
   glm::ivec3 chunk_lo_{0}, origin_{0};
   VoxelGrid window_;
+  ChunkFaceScratch face_scratch_;
   std::vector<BoundaryFace> faces_;
   size_t own_faces_ = 0;
   std::vector<uint32_t> triangle_face_;

@@ -29,6 +29,10 @@ class VoxelGrid {
   // grids keep their capacity from chunk to chunk). Precondition: all dims > 0.
   void Assign(int nx, int ny, int nz, bool stone);
 
+  // Makes this a copy of the box [lo, lo + size) of `src`, reusing the storage.
+  // Precondition (asserted): the box lies inside src, all sizes > 0.
+  void AssignBox(const VoxelGrid& src, const glm::ivec3& lo, const glm::ivec3& size);
+
   int nx() const { return nx_; }
   int ny() const { return ny_; }
   int nz() const { return nz_; }

@@ -1,0 +1,186 @@
+#include "common/chunk/chunk_faces.h"
+
+#include <algorithm>
+#include <bit>
+#include <cassert>
+
+namespace cave {
+namespace {
+
+bool Bit(const uint64_t* row, int x) {
+  return (row[x >> 6] >> (x & 63)) & 1;
+}
+
+// out = row shifted so that bit x of out is bit x + by of row (by = +1 or -1), for a
+// padded row of `words` words.
+void ShiftRow(const uint64_t* row, int words, int by, uint64_t* out) {
+  for (int w = 0; w < words; ++w) {
+    if (by > 0) {
+      out[w] = row[w] >> 1 | (w + 1 < words ? row[w + 1] << 63 : 0);
+    } else {
+      out[w] = row[w] << 1 | (w > 0 ? row[w - 1] >> 63 : 0);
+    }
+  }
+}
+
+struct Leaves {
+  int size, band, levels;
+  const std::vector<std::vector<uint8_t>>* homogeneous;
+
+  // Edge of the leaf holding chunk voxel v: the largest aligned cube around v that is
+  // inside the interior [band, size - band)^3 and of one material, else 1.
+  int LeafSize(const glm::ivec3& v) const {
+    for (int l = levels; l >= 1; --l) {
+      const int s = 1 << l, n = size >> l;
+      const glm::ivec3 c = v >> l, o = c << l;
+      if (o.x < band || o.y < band || o.z < band || o.x + s > size - band ||
+          o.y + s > size - band || o.z + s > size - band) {
+        continue;
+      }
+      if ((*homogeneous)[l][c.x + n * (c.y + n * c.z)] != 0) return s;
+    }
+    return 1;
+  }
+};
+
+}  // namespace
+
+void ChunkOwnFaces(const VoxelGrid& window, const glm::ivec3& origin, const glm::ivec3& chunk_lo,
+                   int size, int band, ChunkFaceScratch* scratch,
+                   std::vector<BoundaryFace>* faces) {
+  faces->clear();
+  const int s = size;
+  const glm::ivec3 c0 = chunk_lo - origin;
+  VoxelGrid& e = scratch->padded;  // voxel (x, y, z) is chunk voxel (x - 1, y - 1, z - 1)
+  e.AssignBox(window, c0 - 1, glm::ivec3(s + 2));
+  const int words = e.words_per_row();
+  // Bits 1..s of a padded row: the chunk's own voxels.
+  std::vector<uint64_t> chunk_mask(words, 0), shifted(words);
+  for (int x = 1; x <= s; ++x) chunk_mask[x >> 6] |= uint64_t{1} << (x & 63);
+  bool any_air = false;
+  for (int z = 1; z <= s && !any_air; ++z)
+    for (int y = 1; y <= s && !any_air; ++y) {
+      const uint64_t* row = e.Row(y, z);
+      for (int w = 0; w < words; ++w) any_air = any_air || (~row[w] & chunk_mask[w]) != 0;
+    }
+  if (!any_air) return;  // all stone: no air leaf, no face
+
+  // Levels of aligned cubes that can lie inside the interior: edge 2^l <= s - 2 * band.
+  int levels = 0;
+  while ((2 << levels) <= s - 2 * band) ++levels;
+  auto& hom = scratch->homogeneous;
+  hom.resize(levels + 1);
+  for (int l = 1; l <= levels; ++l) {
+    const int n = s >> l;
+    hom[l].assign(static_cast<size_t>(n) * n * n, 0);
+    for (int z = 0; z < n; ++z)
+      for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) {
+          uint8_t all = 3;  // bit 0: all stone so far, bit 1: all air so far
+          if (l == 1) {
+            for (int k = 0; k < 8; ++k) {
+              const bool stone =
+                  Bit(e.Row(2 * y + 1 + ((k >> 1) & 1), 2 * z + 1 + (k >> 2)), 2 * x + 1 + (k & 1));
+              all &= stone ? 1 : 2;
+            }
+          } else {
+            const int m = n * 2;
+            for (int k = 0; k < 8; ++k) {
+              const int cx = 2 * x + (k & 1), cy = 2 * y + ((k >> 1) & 1), cz = 2 * z + (k >> 2);
+              all &= hom[l - 1][cx + m * (cy + m * cz)];
+            }
+          }
+          hom[l][x + n * (y + n * z)] = all;
+        }
+  }
+  const Leaves leaves{s, band, levels, &hom};
+
+  // Unit faces between an air voxel of the chunk and a stone neighbour, axis by axis.
+  for (int axis = 0; axis < 3; ++axis) {
+    const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+    for (int side = -1; side <= 1; side += 2) {
+      for (int z = 1; z <= s; ++z)
+        for (int y = 1; y <= s; ++y) {
+          const uint64_t* row = e.Row(y, z);
+          const uint64_t* other;
+          if (axis == 0) {
+            ShiftRow(row, words, side, shifted.data());
+            other = shifted.data();
+          } else if (axis == 1) {
+            other = e.Row(y + side, z);
+          } else {
+            other = e.Row(y, z + side);
+          }
+          for (int w = 0; w < words; ++w) {
+            for (uint64_t f = ~row[w] & chunk_mask[w] & other[w]; f != 0; f &= f - 1) {
+              const glm::ivec3 a(w * 64 + std::countr_zero(f) - 1, y - 1, z - 1);
+              glm::ivec3 b = a;
+              b[axis] += side;
+              glm::ivec3 owner = a;
+              int edge = 1;
+              if (b[axis] >= 0 && b[axis] < s) {
+                const int la = leaves.LeafSize(a), lb = leaves.LeafSize(b);
+                // The smaller leaf owns the face; the stone one on a tie.
+                const glm::ivec3& holder = la < lb ? a : b;
+                edge = std::min(la, lb);
+                const int shift = std::countr_zero(static_cast<unsigned>(edge));
+                owner = (holder >> shift) << shift;
+                if (a[u] != owner[u] || a[v] != owner[v]) continue;  // emitted at its corner
+              }
+              BoundaryFace face;
+              face.axis = static_cast<uint8_t>(axis);
+              face.plane = chunk_lo[axis] + a[axis] + (side > 0 ? 1 : 0);
+              face.u0 = chunk_lo[u] + owner[u];
+              face.v0 = chunk_lo[v] + owner[v];
+              face.size = edge;
+              face.normal_positive = side < 0;  // the air voxel is on the + side
+              faces->push_back(face);
+            }
+          }
+        }
+    }
+  }
+  std::sort(faces->begin(), faces->end());
+}
+
+void AddMarginFaces(const VoxelGrid& window, const glm::ivec3& origin, const glm::ivec3& chunk_lo,
+                    int size, int margin, std::vector<BoundaryFace>* faces) {
+  const glm::ivec3 lo = chunk_lo - margin - origin, hi = chunk_lo + size + margin - origin;
+  const glm::ivec3 clo = chunk_lo - origin, chi = clo + size;
+  assert(lo.x >= 1 && lo.y >= 1 && lo.z >= 1 && hi.x < window.nx() && hi.y < window.ny() &&
+         hi.z < window.nz());
+  for (int z = lo.z; z < hi.z; ++z)
+    for (int y = lo.y; y < hi.y; ++y) {
+      const uint64_t* row = window.Row(y, z);
+      const bool row_in_chunk = y >= clo.y && y < chi.y && z >= clo.z && z < chi.z;
+      for (int w = lo.x >> 6; w <= (hi.x - 1) >> 6; ++w) {
+        uint64_t air = ~row[w];
+        const int first = std::max(lo.x - w * 64, 0), last = std::min(hi.x - w * 64, 64);
+        air &= ~uint64_t{0} << first;
+        if (last < 64) air &= (uint64_t{1} << last) - 1;
+        for (; air != 0; air &= air - 1) {
+          const int x = w * 64 + std::countr_zero(air);
+          if (row_in_chunk && x >= clo.x && x < chi.x) continue;
+          const glm::ivec3 p(x, y, z);
+          for (int axis = 0; axis < 3; ++axis) {
+            for (int side = -1; side <= 1; side += 2) {
+              glm::ivec3 q = p;
+              q[axis] += side;
+              if (!window.Get(q.x, q.y, q.z)) continue;
+              const glm::ivec3 vl = p + origin;  // lattice
+              BoundaryFace f;
+              f.axis = static_cast<uint8_t>(axis);
+              f.plane = side > 0 ? vl[axis] + 1 : vl[axis];
+              f.u0 = vl[(axis + 1) % 3];
+              f.v0 = vl[(axis + 2) % 3];
+              f.size = 1;
+              f.normal_positive = side < 0;  // the air voxel is on the + side of the plane
+              faces->push_back(f);
+            }
+          }
+        }
+      }
+    }
+}
+
+}  // namespace cave
