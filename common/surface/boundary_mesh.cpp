@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cassert>
 #include <cstdlib>
 
@@ -66,6 +67,34 @@ class CornerIndex {
   std::vector<uint64_t> bits_;
 };
 
+// Sorts the pairs (keys[i], payload[i]) by key, stably; every key < 2^bits. LSD radix
+// sort with 11-bit digits: a few linear passes instead of a comparison sort.
+void RadixSortPairs(std::vector<uint64_t>* keys, std::vector<uint32_t>* payload, int bits) {
+  constexpr int kDigit = 11;
+  constexpr size_t kBuckets = size_t{1} << kDigit;
+  const size_t n = keys->size();
+  std::vector<uint64_t> k2(n);
+  std::vector<uint32_t> p2(n);
+  std::vector<size_t> count(kBuckets);
+  for (int shift = 0; shift < bits; shift += kDigit) {
+    std::fill(count.begin(), count.end(), 0);
+    for (uint64_t k : *keys) ++count[(k >> shift) & (kBuckets - 1)];
+    size_t sum = 0;
+    for (size_t& c : count) {
+      const size_t here = c;
+      c = sum;
+      sum += here;
+    }
+    for (size_t i = 0; i < n; ++i) {
+      const size_t at = count[((*keys)[i] >> shift) & (kBuckets - 1)]++;
+      k2[at] = (*keys)[i];
+      p2[at] = (*payload)[i];
+    }
+    keys->swap(k2);
+    payload->swap(p2);
+  }
+}
+
 class FaceMesher {
  public:
   FaceMesher(const Occupancy& occupancy, const CornerIndex* corners, BoundaryMeshStats* stats)
@@ -101,15 +130,14 @@ class FaceMesher {
     const std::array<glm::ivec3, 4> c = Corners(f);
     local_.clear();
     for (const glm::ivec3& p : c) local_.push_back(VertexAt(f, p));
-    std::array<std::vector<uint32_t>, 4> edge;
-    if (patch) {
-      for (int i = 0; i < 4; ++i) {
-        EdgePoints(f, c[i], c[(i + 1) % 4], &edge[i]);
-      }
+    std::array<std::vector<uint32_t>, 4>& edge = edge_;
+    for (int i = 0; i < 4; ++i) {
+      edge[i].clear();
+      if (patch) EdgePoints(f, c[i], c[(i + 1) % 4], &edge[i]);
     }
     tris_.clear();
-    SplitTriangle(0, 1, 2, edge[0], edge[1], {}, &tris_);
-    SplitTriangle(0, 2, 3, {}, edge[2], edge[3], &tris_);
+    SplitTriangle(0, 1, 2, edge[0], edge[1], none_, &tris_);
+    SplitTriangle(0, 2, 3, none_, edge[2], edge[3], &tris_);
     for (const Triangle& t : tris_) out->push_back({local_[t[0]], local_[t[1]], local_[t[2]]});
   }
 
@@ -184,6 +212,8 @@ class FaceMesher {
   BoundaryMeshStats* stats_;
   std::vector<SurfaceVertex> local_;
   std::vector<Triangle> tris_;
+  std::array<std::vector<uint32_t>, 4> edge_;  // reused from face to face
+  const std::vector<uint32_t> none_;
 };
 
 }  // namespace
@@ -213,48 +243,61 @@ LatticeMesh BuildBoundaryMesh(const std::vector<BoundaryFace>& faces, const Occu
 
   // Canonical numbering: vertices sorted by (key, copy). Every key lies within the
   // corners' bounding box (edge midpoints between two corners), so (key - 2 * lo, copy)
-  // packs into one integer whose order is that of SurfaceVertex: x, y, z, copy.
+  // packs into one integer whose order is that of SurfaceVertex: x, y, z, copy. The
+  // packed keys of all triangle corners are radix-sorted with their slots, which gives
+  // the unique vertices in order and every slot's index in one pass.
   LatticeMesh mesh;
-  glm::ivec3 lo2(0);
+  glm::ivec3 lo2(0), hi2(0);
   if (!corner_points.empty()) {
-    lo2 = corner_points.front();
-    for (const glm::ivec3& p : corner_points) lo2 = glm::min(lo2, p);
+    lo2 = hi2 = corner_points.front();
+    for (const glm::ivec3& p : corner_points) {
+      lo2 = glm::min(lo2, p);
+      hi2 = glm::max(hi2, p);
+    }
     lo2 *= 2;
+    hi2 *= 2;
   }
-  constexpr int kCopyBits = 5, kCoordBits = 19;  // copies < 32; spans < 2^18 voxels
+  constexpr int kCopyBits = 5;  // copies < 32 (fans < 12, midpoints 16..19)
+  const glm::ivec3 span = hi2 - lo2;
+  const int coord_bits = std::max(
+      1,
+      static_cast<int>(std::bit_width(static_cast<unsigned>(std::max({span.x, span.y, span.z})))));
+  assert(3 * coord_bits + kCopyBits <= 64);
+  const uint64_t coord_mask = (uint64_t{1} << coord_bits) - 1;
   const auto pack = [&](const SurfaceVertex& v) {
     const glm::ivec3 d = v.key2 - lo2;
-    assert(d.x >= 0 && d.y >= 0 && d.z >= 0 && d.x < (1 << kCoordBits) && d.y < (1 << kCoordBits) &&
-           d.z < (1 << kCoordBits) && v.copy < (1 << kCopyBits));
-    return (((static_cast<uint64_t>(d.x) << kCoordBits | static_cast<uint64_t>(d.y)) << kCoordBits |
+    assert(d.x >= 0 && d.y >= 0 && d.z >= 0 && d.x <= span.x && d.y <= span.y && d.z <= span.z);
+    assert(v.copy < (1 << kCopyBits));
+    return (((static_cast<uint64_t>(d.x) << coord_bits | static_cast<uint64_t>(d.y)) << coord_bits |
              static_cast<uint64_t>(d.z))
             << kCopyBits) |
            v.copy;
   };
   std::vector<uint64_t> packed;
+  std::vector<uint32_t> slots;
   packed.reserve(3 * keyed.size());
+  slots.reserve(3 * keyed.size());
   for (const TriangleKeys& t : keyed)
-    for (const SurfaceVertex& v : t) packed.push_back(pack(v));
-  std::vector<uint64_t> unique = packed;
-  std::sort(unique.begin(), unique.end());
-  unique.erase(std::unique(unique.begin(), unique.end()), unique.end());
-  mesh.vertices.resize(unique.size());
-  constexpr uint64_t kCoordMask = (uint64_t{1} << kCoordBits) - 1;
-  for (size_t i = 0; i < unique.size(); ++i) {
-    const uint64_t k = unique[i];
-    const glm::ivec3 d(static_cast<int>((k >> (kCopyBits + 2 * kCoordBits)) & kCoordMask),
-                       static_cast<int>((k >> (kCopyBits + kCoordBits)) & kCoordMask),
-                       static_cast<int>((k >> kCopyBits) & kCoordMask));
-    mesh.vertices[i] = SurfaceVertex{d + lo2, static_cast<uint8_t>(k & ((1u << kCopyBits) - 1))};
+    for (const SurfaceVertex& v : t) {
+      slots.push_back(static_cast<uint32_t>(packed.size()));
+      packed.push_back(pack(v));
+    }
+  RadixSortPairs(&packed, &slots, 3 * coord_bits + kCopyBits);
+  std::vector<uint32_t> index(packed.size());
+  for (size_t j = 0; j < packed.size(); ++j) {
+    if (j == 0 || packed[j] != packed[j - 1]) {
+      const uint64_t k = packed[j];
+      const glm::ivec3 d(static_cast<int>((k >> (kCopyBits + 2 * coord_bits)) & coord_mask),
+                         static_cast<int>((k >> (kCopyBits + coord_bits)) & coord_mask),
+                         static_cast<int>((k >> kCopyBits) & coord_mask));
+      mesh.vertices.push_back(
+          SurfaceVertex{d + lo2, static_cast<uint8_t>(k & ((1u << kCopyBits) - 1))});
+    }
+    index[slots[j]] = static_cast<uint32_t>(mesh.vertices.size() - 1);
   }
-  auto index_of = [&](uint64_t k) {
-    return static_cast<uint32_t>(std::lower_bound(unique.begin(), unique.end(), k) -
-                                 unique.begin());
-  };
   mesh.triangles.resize(keyed.size());
   for (size_t t = 0; t < keyed.size(); ++t) {
-    mesh.triangles[t] = {index_of(packed[3 * t]), index_of(packed[3 * t + 1]),
-                         index_of(packed[3 * t + 2])};
+    mesh.triangles[t] = {index[3 * t], index[3 * t + 1], index[3 * t + 2]};
   }
   if (stats != nullptr) *stats = local_stats;
   return mesh;

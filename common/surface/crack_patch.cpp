@@ -23,6 +23,10 @@ void Fan(uint32_t apex, const std::vector<uint32_t>& chain, std::vector<Triangle
 void SplitTriangle(uint32_t a, uint32_t b, uint32_t c, const std::vector<uint32_t>& ab,
                    const std::vector<uint32_t>& bc, const std::vector<uint32_t>& ca,
                    std::vector<Triangle>* out) {
+  if (ab.empty() && bc.empty() && ca.empty()) {  // most faces: no chains to build
+    out->push_back({a, b, c});
+    return;
+  }
   const std::vector<uint32_t> iab = Chain(a, ab, b);
   const std::vector<uint32_t> ibc = Chain(b, bc, c);
   const std::vector<uint32_t> ica = Chain(c, ca, a);

@@ -2,32 +2,39 @@
 
 #include <algorithm>
 #include <cassert>
-#include <utility>
 
 namespace cave {
 
 VertexAdjacency BuildAdjacency(const std::vector<Triangle>& triangles, size_t vertex_count) {
-  // Directed pairs both ways, sorted: each vertex's neighbours become a sorted run.
-  std::vector<std::pair<uint32_t, uint32_t>> pairs;
-  pairs.reserve(6 * triangles.size());
+  // Each corner of a triangle adds its two edge partners to its vertex's list: counted,
+  // placed, then every (short) list sorted and deduplicated in place.
+  VertexAdjacency adj;
+  std::vector<uint32_t> start(vertex_count + 1, 0);
+  for (const Triangle& t : triangles) {
+    for (uint32_t v : t) {
+      assert(v < vertex_count);
+      start[v + 1] += 2;
+    }
+  }
+  for (size_t v = 0; v < vertex_count; ++v) start[v + 1] += start[v];
+  std::vector<uint32_t> all(start.back());
+  std::vector<uint32_t> fill(start.begin(), start.end() - 1);
   for (const Triangle& t : triangles) {
     for (int i = 0; i < 3; ++i) {
       const uint32_t a = t[i], b = t[(i + 1) % 3];
-      pairs.emplace_back(a, b);
-      pairs.emplace_back(b, a);
+      all[fill[a]++] = b;
+      all[fill[b]++] = a;
     }
   }
-  std::sort(pairs.begin(), pairs.end());
-  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
-  VertexAdjacency adj;
   adj.offsets.assign(vertex_count + 1, 0);
-  adj.neighbours.reserve(pairs.size());
-  for (const auto& [a, b] : pairs) {
-    assert(a < vertex_count && b < vertex_count);
-    ++adj.offsets[a + 1];
-    adj.neighbours.push_back(b);
+  adj.neighbours.reserve(all.size() / 2);
+  for (size_t v = 0; v < vertex_count; ++v) {
+    uint32_t* first = all.data() + start[v];
+    uint32_t* last = all.data() + start[v + 1];
+    std::sort(first, last);
+    adj.neighbours.insert(adj.neighbours.end(), first, std::unique(first, last));
+    adj.offsets[v + 1] = static_cast<uint32_t>(adj.neighbours.size());
   }
-  for (size_t v = 0; v < vertex_count; ++v) adj.offsets[v + 1] += adj.offsets[v];
   return adj;
 }
 
