@@ -1,15 +1,12 @@
 #include "common/chunk/chunk_encoding.h"
 
+#include <cassert>
 #include <cstring>
 
 #include <xxhash.h>
 
 namespace cave {
 namespace {
-
-void PutU32(std::string* out, uint32_t v) {
-  for (int i = 0; i < 4; ++i) out->push_back(static_cast<char>((v >> (8 * i)) & 0xff));
-}
 
 class Reader {
  public:
@@ -41,27 +38,36 @@ constexpr size_t kHeaderBytes = 8 * 4;
 }  // namespace
 
 std::string EncodeChunk(const ChunkMesh& m, uint32_t generator_version) {
-  std::string out;
-  out.reserve(32 + m.positions.size() * 18 + m.triangles.size() * 12);
-  out.append(kMagic, 4);
-  PutU32(&out, generator_version);
-  PutU32(&out, static_cast<uint32_t>(m.key.x));
-  PutU32(&out, static_cast<uint32_t>(m.key.y));
-  PutU32(&out, static_cast<uint32_t>(m.key.z));
-  PutU32(&out, static_cast<uint32_t>(m.chunk_size));
-  PutU32(&out, static_cast<uint32_t>(m.positions.size()));
-  PutU32(&out, static_cast<uint32_t>(m.triangles.size()));
-  for (const glm::ivec3& p : m.positions) {
-    PutU32(&out, static_cast<uint32_t>(p.x));
-    PutU32(&out, static_cast<uint32_t>(p.y));
-    PutU32(&out, static_cast<uint32_t>(p.z));
+  // Sized once and written through a cursor (little-endian, byte by byte, so the bytes
+  // do not depend on the host's order).
+  const size_t size = kHeaderBytes + m.positions.size() * 12 + m.normals.size() * 4 +
+                      m.copies.size() + m.border.size() + m.triangles.size() * 12;
+  std::string out(size, '\0');
+  char* p = out.data();
+  const auto put = [&p](uint32_t v) {
+    for (int i = 0; i < 4; ++i) *p++ = static_cast<char>((v >> (8 * i)) & 0xff);
+  };
+  std::memcpy(p, kMagic, 4);
+  p += 4;
+  put(generator_version);
+  put(static_cast<uint32_t>(m.key.x));
+  put(static_cast<uint32_t>(m.key.y));
+  put(static_cast<uint32_t>(m.key.z));
+  put(static_cast<uint32_t>(m.chunk_size));
+  put(static_cast<uint32_t>(m.positions.size()));
+  put(static_cast<uint32_t>(m.triangles.size()));
+  for (const glm::ivec3& q : m.positions) {
+    put(static_cast<uint32_t>(q.x));
+    put(static_cast<uint32_t>(q.y));
+    put(static_cast<uint32_t>(q.z));
   }
-  for (uint32_t n : m.normals) PutU32(&out, n);
-  for (uint8_t c : m.copies) out.push_back(static_cast<char>(c));
-  for (uint8_t b : m.border) out.push_back(static_cast<char>(b));
+  for (uint32_t n : m.normals) put(n);
+  for (uint8_t c : m.copies) *p++ = static_cast<char>(c);
+  for (uint8_t b : m.border) *p++ = static_cast<char>(b);
   for (const Triangle& t : m.triangles) {
-    for (uint32_t i : t) PutU32(&out, i);
+    for (uint32_t i : t) put(i);
   }
+  assert(p == out.data() + out.size());
   return out;
 }
 

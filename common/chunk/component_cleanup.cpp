@@ -72,21 +72,22 @@ void FlipSmallComponents(VoxelGrid* grid, bool material, int extent, const glm::
   WindowBits& m = scratch.material;
   m.Reset(n);
   // The window's voxels of `material`, word by word.
-  uint64_t ones = 0;
+  bool any = false, all = true;  // of `material`
   for (int z = 0; z < n.z; ++z)
     for (int y = 0; y < n.y; ++y) {
       uint64_t* row = m.Row(y, z);
       ExtractRow(grid->Row(lo.y + y, lo.z + z), lo.x, n.x, row);
       for (int w = 0; w < m.words; ++w) {
-        if (!material) row[w] = ~row[w];
-        if (w == m.words - 1 && n.x % 64 != 0) row[w] &= (uint64_t{1} << (n.x % 64)) - 1;
-        ones += static_cast<uint64_t>(std::popcount(row[w]));
+        const uint64_t valid =
+            w == m.words - 1 && n.x % 64 != 0 ? (uint64_t{1} << (n.x % 64)) - 1 : ~uint64_t{0};
+        if (!material) row[w] = ~row[w] & valid;
+        any = any || row[w] != 0;
+        all = all && row[w] == valid;
       }
     }
   // One material only: the single component (if any) fills the window and touches its
   // border, so nothing flips. Most of a world's windows are solid rock.
-  const uint64_t total = static_cast<uint64_t>(n.x) * n.y * n.z;
-  if (ones == 0 || ones == total) return;
+  if (!any || all) return;
   // Voxels certainly in a kept component: runs along x of `extent` or more, runs
   // touching the window's x ends, and every voxel on the window's border. A search that
   // reaches one of them, the border, or a span of `extent` stops early and marks what

@@ -68,25 +68,30 @@ class CornerIndex {
 };
 
 // Sorts the pairs (keys[i], payload[i]) by key, stably; every key < 2^bits. LSD radix
-// sort with 11-bit digits: a few linear passes instead of a comparison sort.
+// sort, one histogram pass for all digits, then one scatter pass per digit of up to 13
+// bits: a few linear passes instead of a comparison sort.
 void RadixSortPairs(std::vector<uint64_t>* keys, std::vector<uint32_t>* payload, int bits) {
-  constexpr int kDigit = 11;
-  constexpr size_t kBuckets = size_t{1} << kDigit;
+  constexpr int kMaxDigit = 13;
+  const int passes = std::max(1, (bits + kMaxDigit - 1) / kMaxDigit);
+  const int digit = (bits + passes - 1) / passes;
+  const size_t buckets = size_t{1} << digit, mask = buckets - 1;
   const size_t n = keys->size();
+  std::vector<uint32_t> count(buckets * passes, 0);
+  for (uint64_t k : *keys)
+    for (int d = 0; d < passes; ++d) ++count[d * buckets + ((k >> (d * digit)) & mask)];
   std::vector<uint64_t> k2(n);
   std::vector<uint32_t> p2(n);
-  std::vector<size_t> count(kBuckets);
-  for (int shift = 0; shift < bits; shift += kDigit) {
-    std::fill(count.begin(), count.end(), 0);
-    for (uint64_t k : *keys) ++count[(k >> shift) & (kBuckets - 1)];
-    size_t sum = 0;
-    for (size_t& c : count) {
-      const size_t here = c;
-      c = sum;
+  for (int d = 0; d < passes; ++d) {
+    uint32_t* c = count.data() + d * buckets;
+    uint32_t sum = 0;
+    for (size_t b = 0; b < buckets; ++b) {
+      const uint32_t here = c[b];
+      c[b] = sum;
       sum += here;
     }
+    const int shift = d * digit;
     for (size_t i = 0; i < n; ++i) {
-      const size_t at = count[((*keys)[i] >> shift) & (kBuckets - 1)]++;
+      const uint32_t at = c[((*keys)[i] >> shift) & mask]++;
       k2[at] = (*keys)[i];
       p2[at] = (*payload)[i];
     }
@@ -103,14 +108,17 @@ class FaceMesher {
   // The four corners of `f`, counter-clockwise seen from the air.
   static std::array<glm::ivec3, 4> Corners(const BoundaryFace& f) {
     static constexpr int kCcw[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    static constexpr int kNext[3] = {1, 2, 0}, kNextNext[3] = {2, 0, 1};
     std::array<glm::ivec3, 4> out;
     for (int i = 0; i < 4; ++i) {
       const int k = f.normal_positive ? i : (4 - i) % 4;  // reversed for -axis normals
-      glm::ivec3 p(0);
+      // Built in a plain array: writing a glm vector's components by a runtime index
+      // and then reading the vector whole stalls store forwarding.
+      int p[3];
       p[f.axis] = f.plane;
-      p[(f.axis + 1) % 3] = f.u0 + kCcw[k][0] * f.size;
-      p[(f.axis + 2) % 3] = f.v0 + kCcw[k][1] * f.size;
-      out[i] = p;
+      p[kNext[f.axis]] = f.u0 + kCcw[k][0] * f.size;
+      p[kNextNext[f.axis]] = f.v0 + kCcw[k][1] * f.size;
+      out[i] = glm::ivec3(p[0], p[1], p[2]);
     }
     return out;
   }

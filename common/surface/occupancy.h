@@ -25,6 +25,22 @@ struct Occupancy {
   // The eight voxels around lattice point p as in corner_fans.h: bit
   // ox | oy << 1 | oz << 2 is voxel p - 1 + o, set when stone.
   uint8_t CornerConfig(const glm::ivec3& p) const {
+    const glm::ivec3 g = p - 1 - origin;
+    if (g.x >= 0 && g.y >= 0 && g.z >= 0 && g.x + 1 < grid->nx() && g.y + 1 < grid->ny() &&
+        g.z + 1 < grid->nz()) {
+      // All eight inside the grid: two bits from each of four rows.
+      uint8_t config = 0;
+      for (int yz = 0; yz < 4; ++yz) {
+        const int oy = yz & 1, oz = yz >> 1;
+        const uint64_t* row = grid->Row(g.y + oy, g.z + oz);
+        for (int ox = 0; ox < 2; ++ox) {
+          const int x = g.x + ox;
+          if ((row[x >> 6] >> (x & 63)) & 1)
+            config |= static_cast<uint8_t>(1u << (ox | oy << 1 | oz << 2));
+        }
+      }
+      return config;
+    }
     uint8_t config = 0;
     for (int o = 0; o < 8; ++o) {
       const glm::ivec3 v = p - 1 + glm::ivec3(o & 1, (o >> 1) & 1, (o >> 2) & 1);
