@@ -108,17 +108,17 @@ class FaceMesher {
   // The four corners of `f`, counter-clockwise seen from the air.
   static std::array<glm::ivec3, 4> Corners(const BoundaryFace& f) {
     static constexpr int kCcw[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-    static constexpr int kNext[3] = {1, 2, 0}, kNextNext[3] = {2, 0, 1};
     std::array<glm::ivec3, 4> out;
     for (int i = 0; i < 4; ++i) {
       const int k = f.normal_positive ? i : (4 - i) % 4;  // reversed for -axis normals
-      // Built in a plain array: writing a glm vector's components by a runtime index
-      // and then reading the vector whole stalls store forwarding.
-      int p[3];
-      p[f.axis] = f.plane;
-      p[kNext[f.axis]] = f.u0 + kCcw[k][0] * f.size;
-      p[kNextNext[f.axis]] = f.v0 + kCcw[k][1] * f.size;
-      out[i] = glm::ivec3(p[0], p[1], p[2]);
+      // u = axis + 1, v = axis + 2 (mod 3), chosen without indexing a vector by a
+      // runtime axis (writing components through memory and reading the vector whole
+      // stalled store forwarding: this was the mesh's hottest line).
+      const int cu = f.u0 + kCcw[k][0] * f.size, cv = f.v0 + kCcw[k][1] * f.size;
+      const int a = f.axis;
+      out[i] =
+          glm::ivec3(a == 0 ? f.plane : (a == 1 ? cv : cu), a == 0 ? cu : (a == 1 ? f.plane : cv),
+                     a == 0 ? cv : (a == 1 ? cu : f.plane));
     }
     return out;
   }
