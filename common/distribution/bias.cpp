@@ -6,9 +6,17 @@
 namespace cave {
 
 double Bias(double t, double b) {
-  assert(t >= 0.0 && t <= 1.0);
+  return BiasWith(t, BiasExponent(b));
+}
+
+double BiasExponent(double b) {
   assert(b > 0.0 && b < 1.0);
-  return std::pow(t, std::log(b) / std::log(0.5));
+  return std::log(b) / std::log(0.5);
+}
+
+double BiasWith(double t, double exponent) {
+  assert(t >= 0.0 && t <= 1.0);
+  return std::pow(t, exponent);
 }
 
 double Gain(double t, double g) {

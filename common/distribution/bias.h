@@ -14,6 +14,12 @@ namespace cave {
 // Domain (asserted): t in [0, 1], b in (0, 1). The thesis uses b as small as 0.0005.
 double Bias(double t, double b);
 
+// The same in two steps, for callers that bias many values with one b: BiasExponent(b)
+// is log(b) / log(0.5), and BiasWith(t, BiasExponent(b)) == Bias(t, b) bit for bit (the
+// same operations on the same values). Domains as Bias.
+double BiasExponent(double b);
+double BiasWith(double t, double exponent);
+
 // Gain(t, g) (Fig. 2.9): Bias(2t, 1 - g) / 2 for t < 0.5, else 1 - Bias(2 - 2t, 1 - g) / 2.
 // An S-curve (g > 0.5 pushes values towards 0 and 1, g < 0.5 towards the middle)
 // with Gain(0, g) == 0, Gain(0.5, g) == 0.5, Gain(1, g) == 1, Gain(t, 0.5) == t,

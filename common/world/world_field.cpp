@@ -85,6 +85,7 @@ WorldField::WorldField(const World& world, size_t brick_cache_bytes)
       noise_(NoiseParams{world.spec().noise.kind, world.spec().seed, world.spec().noise.frequency,
                          world.spec().noise.octaves}),
       voxel_size_(world.spec().voxel_size),
+      bias_exponent_(BiasExponent(world.spec().bias)),
       cache_(std::make_unique<BrickCache>(brick_cache_bytes)) {}
 
 WorldField::~WorldField() = default;
@@ -207,9 +208,9 @@ void WorldField::ClassifyBlock(const glm::ivec3& lo, int size, size_t cand_begin
   ++stats->noise_samples;
   const double n = noise_.Sample(centre);
   const double spread = noise_.Lipschitz() * r + kSlack;
-  const double b = world_.spec().bias;
-  if (Bias(std::max(t_lo, 0.0), b) - kSlack > n + spread) return fill(true);
-  if (!formations && Bias(std::min(t_hi, 1.0), b) + kSlack < n - spread) return fill(false);
+  if (BiasWith(std::max(t_lo, 0.0), bias_exponent_) - kSlack > n + spread) return fill(true);
+  if (!formations && BiasWith(std::min(t_hi, 1.0), bias_exponent_) + kSlack < n - spread)
+    return fill(false);
   const int half = size / 2;
   if (half == 1) {
     EvaluateVoxels(lo, near_begin, near_end, work);
@@ -230,9 +231,8 @@ void WorldField::ResolvePending(BrickWork* work) const {
   for (size_t i = 0; i < n; ++i) {
     work->noise[i] = noise_.Sample(glm::dvec3(work->px[i], work->py[i], work->pz[i]));
   }
-  const double b = world_.spec().bias;
   for (size_t i = 0; i < n; ++i) {
-    bool stone = Bias(work->t[i], b) > work->noise[i];
+    bool stone = BiasWith(work->t[i], bias_exponent_) > work->noise[i];
     // Fig. 5.4: air by the original rule may still belong to a formation. Fields work
     // in voxel-lattice units.
     const glm::dvec3 lattice = glm::dvec3(work->voxel[i]) + 0.5;

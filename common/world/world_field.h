@@ -92,6 +92,7 @@ class WorldField {
   const World& world_;
   FractalNoise noise_;
   double voxel_size_;
+  double bias_exponent_;  // BiasExponent(spec.bias), computed once
   std::unique_ptr<BrickCache> cache_;
 };
 
