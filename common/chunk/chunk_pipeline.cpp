@@ -75,6 +75,25 @@ void ChunkPipeline::Cleanup() {
   const int reach = margin_ + 1 + 2 * halo_;
   const glm::ivec3 size(size_ + 2 * reach), chunk_lo(reach), chunk_size(size_);
   ChunkStats& st = result_.stats;
+  // A chunk whose own raw voxels are all stone, with S >= H, keeps them all: they form
+  // one stone component spanning S >= H (not small), and the air pass turns nothing
+  // into air. It has no air voxel, hence no face, so nothing else of the window matters.
+  if (size_ >= halo_) {
+    bool all_stone = true;
+    for (int z = reach; z < reach + size_ && all_stone; ++z)
+      for (int y = reach; y < reach + size_ && all_stone; ++y) {
+        const uint64_t* first = window_.Row(y, z);
+        for (int x = reach; x < reach + size_ && all_stone; x += 64) {
+          const int n = std::min(64, reach + size_ - x);
+          const int w = x >> 6, shift = x & 63;
+          uint64_t bits = first[w] >> shift;
+          if (shift != 0 && shift + n > 64) bits |= first[w + 1] << (64 - shift);
+          const uint64_t mask = n == 64 ? ~uint64_t{0} : (uint64_t{1} << n) - 1;
+          all_stone = (bits & mask) == mask;
+        }
+      }
+    if (all_stone) return;
+  }
   // Stone components over the whole window: right for the window shrunk by H.
   FlipSmallComponents(&window_, true, halo_, glm::ivec3(0), size, chunk_lo, chunk_size,
                       &st.stone_pass);

@@ -55,7 +55,9 @@ class ChunkPipeline {
   // The chunk after EncodeAndHash (moved out: call once per chunk).
   GeneratedChunk TakeResult() { return std::move(result_); }
   const GeneratedChunk& result() const { return result_; }
-  // The final classification (after Cleanup) and where its voxel (0, 0, 0) lies.
+  // The final classification (after Cleanup) and where its voxel (0, 0, 0) lies. When
+  // the chunk's own raw voxels are all stone (and S >= H), Cleanup leaves the window as
+  // classified: those voxels are final and the chunk has no face.
   const VoxelGrid& window() const { return window_; }
   const glm::ivec3& window_origin() const { return origin_; }
 
