@@ -148,6 +148,19 @@ void WorldField::EvaluateVoxels(const glm::ivec3& lo, size_t cand_begin, size_t 
       work->Set(v);
       continue;
     }
+    if (t[k] <= 0.0) {
+      // A core voxel: Bias(0) = 0 is never above the noise (>= 0), so only a formation
+      // can make it stone; no noise sample.
+      const glm::dvec3 lattice = glm::dvec3(v) + 0.5;
+      for (size_t c = cand_begin; c < cand_end; ++c) {
+        const SpeleothemField* f = world_.Speleothems(work->candidates[work->lists[c]].index);
+        if (f != nullptr && f->IsStone(lattice)) {
+          work->Set(v);
+          break;
+        }
+      }
+      continue;
+    }
     if (!listed) {
       listed = true;
       work->list_begin.push_back(static_cast<uint32_t>(work->pending_lists.size()));
@@ -204,13 +217,17 @@ void WorldField::ClassifyBlock(const glm::ivec3& lo, int size, size_t cand_begin
                   f->AnyFormation(glm::ivec2(lo.x, lo.z), glm::ivec2(lo.x + size, lo.z + size)));
   }
   if (t_hi <= 0.0 && !formations) return fill(false);  // a chamber's core: air, no noise
-  // One noise sample at the centre bounds the noise over the block.
-  ++stats->noise_samples;
-  const double n = noise_.Sample(centre);
-  const double spread = noise_.Lipschitz() * r + kSlack;
-  if (BiasWith(std::max(t_lo, 0.0), bias_exponent_) - kSlack > n + spread) return fill(true);
-  if (!formations && BiasWith(std::min(t_hi, 1.0), bias_exponent_) + kSlack < n - spread)
-    return fill(false);
+  // In a core with formations (t_hi <= 0) no noise can decide the block: Bias(0) = 0
+  // is never above the noise, and air needs no formations. Split it without a sample.
+  if (t_hi > 0.0) {
+    // One noise sample at the centre bounds the noise over the block.
+    ++stats->noise_samples;
+    const double n = noise_.Sample(centre);
+    const double spread = noise_.Lipschitz() * r + kSlack;
+    if (BiasWith(std::max(t_lo, 0.0), bias_exponent_) - kSlack > n + spread) return fill(true);
+    if (!formations && BiasWith(std::min(t_hi, 1.0), bias_exponent_) + kSlack < n - spread)
+      return fill(false);
+  }
   const int half = size / 2;
   if (half == 1) {
     EvaluateVoxels(lo, near_begin, near_end, work);
