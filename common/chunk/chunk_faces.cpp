@@ -55,7 +55,7 @@ void ChunkOwnFaces(const VoxelGrid& window, const glm::ivec3& origin, const glm:
   e.AssignBox(window, c0 - 1, glm::ivec3(s + 2));
   const int words = e.words_per_row();
   // Bits 1..s of a padded row: the chunk's own voxels.
-  std::vector<uint64_t> chunk_mask(words, 0), shifted(words);
+  std::vector<uint64_t> chunk_mask(words, 0), shifted(words), both(words), either(words);
   for (int x = 1; x <= s; ++x) chunk_mask[x >> 6] |= uint64_t{1} << (x & 63);
   bool any_air = false;
   for (int z = 1; z <= s && !any_air; ++z)
@@ -73,25 +73,36 @@ void ChunkOwnFaces(const VoxelGrid& window, const glm::ivec3& origin, const glm:
   for (int l = 1; l <= levels; ++l) {
     const int n = s >> l;
     hom[l].assign(static_cast<size_t>(n) * n * n, 0);
+    const int m = n * 2;
     for (int z = 0; z < n; ++z)
-      for (int y = 0; y < n; ++y)
+      for (int y = 0; y < n; ++y) {
+        if (l == 1) {
+          // The four rows of this (y, z) pair, ANDed and ORed word by word: a 2^3 cube
+          // is all stone if both its bits are set in the AND, all air if both are clear
+          // in the OR.
+          const uint64_t *r0 = e.Row(2 * y + 1, 2 * z + 1), *r1 = e.Row(2 * y + 2, 2 * z + 1),
+                         *r2 = e.Row(2 * y + 1, 2 * z + 2), *r3 = e.Row(2 * y + 2, 2 * z + 2);
+          for (int w = 0; w < words; ++w) {
+            both[w] = r0[w] & r1[w] & r2[w] & r3[w];
+            either[w] = r0[w] | r1[w] | r2[w] | r3[w];
+          }
+          for (int x = 0; x < n; ++x) {
+            const int bit = 2 * x + 1;
+            const bool stone = Bit(both.data(), bit) && Bit(both.data(), bit + 1);
+            const bool air = !Bit(either.data(), bit) && !Bit(either.data(), bit + 1);
+            hom[1][x + n * (y + n * z)] = stone ? 1 : (air ? 2 : 0);
+          }
+          continue;
+        }
         for (int x = 0; x < n; ++x) {
           uint8_t all = 3;  // bit 0: all stone so far, bit 1: all air so far
-          if (l == 1) {
-            for (int k = 0; k < 8; ++k) {
-              const bool stone =
-                  Bit(e.Row(2 * y + 1 + ((k >> 1) & 1), 2 * z + 1 + (k >> 2)), 2 * x + 1 + (k & 1));
-              all &= stone ? 1 : 2;
-            }
-          } else {
-            const int m = n * 2;
-            for (int k = 0; k < 8; ++k) {
-              const int cx = 2 * x + (k & 1), cy = 2 * y + ((k >> 1) & 1), cz = 2 * z + (k >> 2);
-              all &= hom[l - 1][cx + m * (cy + m * cz)];
-            }
+          for (int k = 0; k < 8; ++k) {
+            const int cx = 2 * x + (k & 1), cy = 2 * y + ((k >> 1) & 1), cz = 2 * z + (k >> 2);
+            all &= hom[l - 1][cx + m * (cy + m * cz)];
           }
           hom[l][x + n * (y + n * z)] = all;
         }
+      }
   }
   const Leaves leaves{s, band, levels, &hom};
 
