@@ -56,13 +56,16 @@ class CornerIndex {
     }
   }
 
- private:
+  size_t points() const { return static_cast<size_t>(dims_.x) * dims_.y * dims_.z; }
+  // Index of a point of the box (precondition: inside it).
   size_t Index(const glm::ivec3& p) const {
     const glm::ivec3 d = p - lo_;
     return static_cast<size_t>(d.x) +
            static_cast<size_t>(dims_.x) *
                (static_cast<size_t>(d.y) + static_cast<size_t>(dims_.y) * d.z);
   }
+
+ private:
   glm::ivec3 lo_{0}, hi_{0}, dims_{0};
   std::vector<uint64_t> bits_;
 };
@@ -103,7 +106,11 @@ void RadixSortPairs(std::vector<uint64_t>* keys, std::vector<uint32_t>* payload,
 class FaceMesher {
  public:
   FaceMesher(const Occupancy& occupancy, const CornerIndex* corners, BoundaryMeshStats* stats)
-      : occ_(occupancy), corners_(corners), stats_(stats) {}
+      : occ_(occupancy), corners_(corners), stats_(stats) {
+    // A lattice point is a corner of about four faces: remember its configuration over
+    // the corners' box (a chunk's is ~41^3 points; larger boxes compute every time).
+    if (corners->points() <= kMaxCachedPoints) config_.assign(corners->points(), -1);
+  }
 
   // The four corners of `f`, counter-clockwise seen from the air.
   static std::array<glm::ivec3, 4> Corners(const BoundaryFace& f) {
@@ -125,11 +132,11 @@ class FaceMesher {
 
   // The vertex of face `f` at lattice point q on its boundary: the fan of the unit face
   // of `f` whose corner q is (the quadrant of f at q).
-  SurfaceVertex VertexAt(const BoundaryFace& f, const glm::ivec3& q) const {
+  SurfaceVertex VertexAt(const BoundaryFace& f, const glm::ivec3& q) {
     const int u = (f.axis + 1) % 3, v = (f.axis + 2) % 3;
     const int ou = q[u] < f.u0 + f.size ? 1 : 0;
     const int ov = q[v] < f.v0 + f.size ? 1 : 0;
-    const int fan = CornerFan(occ_.CornerConfig(q), UnitFaceIndex(f.axis, ou, ov));
+    const int fan = CornerFan(Config(q), UnitFaceIndex(f.axis, ou, ov));
     assert(fan >= 0 && "face does not separate stone from air");
     return SurfaceVertex{q * 2, static_cast<uint8_t>(fan)};
   }
@@ -209,6 +216,17 @@ class FaceMesher {
     return true;
   }
 
+  static constexpr size_t kMaxCachedPoints = size_t{1} << 21;
+
+  // Occupancy::CornerConfig(q), cached; q lies in the corners' box (a corner or a point
+  // of a face edge).
+  uint8_t Config(const glm::ivec3& q) {
+    if (config_.empty()) return occ_.CornerConfig(q);
+    int16_t& c = config_[corners_->Index(q)];
+    if (c < 0) c = occ_.CornerConfig(q);
+    return static_cast<uint8_t>(c);
+  }
+
   void Add(const SurfaceVertex& v, std::vector<uint32_t>* out) {
     out->push_back(static_cast<uint32_t>(local_.size()));
     local_.push_back(v);
@@ -220,6 +238,7 @@ class FaceMesher {
   BoundaryMeshStats* stats_;
   std::vector<SurfaceVertex> local_;
   std::vector<Triangle> tris_;
+  std::vector<int16_t> config_;                // per point of the corners' box, -1 until computed
   std::array<std::vector<uint32_t>, 4> edge_;  // reused from face to face
   const std::vector<uint32_t> none_;
 };
