@@ -165,7 +165,13 @@ void AddMarginFaces(const VoxelGrid& window, const glm::ivec3& origin, const glm
       const uint64_t* row = window.Row(y, z);
       const bool row_in_chunk = y >= clo.y && y < chi.y && z >= clo.z && z < chi.z;
       for (int w = lo.x >> 6; w <= (hi.x - 1) >> 6; ++w) {
-        uint64_t air = ~row[w];
+        // Air voxels with a stone neighbour (the others have no face).
+        const int words = window.words_per_row();
+        uint64_t near = row[w] << 1 | row[w] >> 1 | window.Row(y - 1, z)[w] |
+                        window.Row(y + 1, z)[w] | window.Row(y, z - 1)[w] | window.Row(y, z + 1)[w];
+        if (w > 0) near |= row[w - 1] >> 63;
+        if (w + 1 < words) near |= row[w + 1] << 63;
+        uint64_t air = ~row[w] & near;
         const int first = std::max(lo.x - w * 64, 0), last = std::min(hi.x - w * 64, 64);
         air &= ~uint64_t{0} << first;
         if (last < 64) air &= (uint64_t{1} << last) - 1;
