@@ -16,7 +16,7 @@ void RawBrick::Compact() {
 }
 
 std::shared_ptr<const RawBrick> BrickCache::Get(const glm::ivec3& key, const Compute& compute,
-                                                bool* computed) {
+                                                bool wait, bool* computed) {
   std::unique_lock<std::mutex> lock(mutex_);
   for (;;) {
     auto it = entries_.find(key);
@@ -29,6 +29,10 @@ std::shared_ptr<const RawBrick> BrickCache::Get(const glm::ivec3& key, const Com
     }
     // Another thread is computing it: wait, then look again (with a zero budget the
     // result may already be gone, and then we compute it ourselves).
+    if (!wait) {
+      *computed = false;
+      return nullptr;
+    }
     ++stats_.waits;
     ready_.wait(lock);
   }

@@ -61,6 +61,14 @@ class BrickCache {
   // The brick at `key`, computed with `compute` (on this thread, without the lock held)
   // if no thread has it or is computing it. *computed says whether this call computed it.
   std::shared_ptr<const RawBrick> Get(const glm::ivec3& key, const Compute& compute,
+                                      bool* computed) {
+    return Get(key, compute, true, computed);
+  }
+  // As above, but if another thread is computing the brick, returns nullptr at once
+  // instead of waiting (wait = false): a caller needing several bricks takes the free
+  // ones first and waits for the busy ones last, so threads working on neighbouring
+  // chunks share the bricks' work instead of queueing behind each other.
+  std::shared_ptr<const RawBrick> Get(const glm::ivec3& key, const Compute& compute, bool wait,
                                       bool* computed);
 
   BrickCacheStats stats() const;

@@ -309,13 +309,16 @@ void WorldField::Classify(const glm::ivec3& lo, const glm::ivec3& size, VoxelGri
   const BrickCache::Compute compute = [&](const glm::ivec3& key) {
     return ClassifyBrick(key, &local);
   };
-  for (int z = 0; z < nb.z; ++z)
-    for (int y = 0; y < nb.y; ++y)
-      for (int x = 0; x < nb.x; ++x) {
-        bool computed = false;
-        bricks[x + nb.x * (y + nb.y * z)] =
-            cache_->Get(b0 + glm::ivec3(x, y, z), compute, &computed);
-      }
+  // First the bricks nobody else is computing (taking or computing them), then, waiting,
+  // the ones another thread was computing.
+  for (bool wait : {false, true})
+    for (int z = 0; z < nb.z; ++z)
+      for (int y = 0; y < nb.y; ++y)
+        for (int x = 0; x < nb.x; ++x) {
+          std::shared_ptr<const RawBrick>& b = bricks[x + nb.x * (y + nb.y * z)];
+          bool computed = false;
+          if (b == nullptr) b = cache_->Get(b0 + glm::ivec3(x, y, z), compute, wait, &computed);
+        }
   const int words = grid->words_per_row();
   const uint64_t last_mask = size.x % 64 == 0 ? ~uint64_t{0} : (uint64_t{1} << (size.x % 64)) - 1;
   for (int z = 0; z < size.z; ++z) {

@@ -12,6 +12,7 @@
 // thread (ns_per_voxel over the region's chunk voxels, start-up excluded), EndToEnd2Threads the
 // same on two threads sharing the field (real time). Run:
 //   build/release/bin/chunk_phase_bench
+#include <atomic>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -119,18 +120,19 @@ void BM_EndToEnd(benchmark::State& state) {
     state.PauseTiming();
     auto field = std::make_unique<WorldField>(r.world);
     state.ResumeTiming();
-    const auto work = [&](int t) {
+    std::atomic<size_t> next{0};  // chunks handed out in key order, as generate does
+    const auto work = [&] {
       ChunkPipeline p(*field);
-      for (size_t i = t; i < r.keys.size(); i += threads) {
+      for (size_t i = next++; i < r.keys.size(); i = next++) {
         p.Run(r.keys[i]);
         benchmark::DoNotOptimize(p.result().hash);
       }
     };
     if (threads == 1) {
-      work(0);  // on the benchmark's thread, so that its CPU time is the work's
+      work();  // on the benchmark's thread, so that its CPU time is the work's
     } else {
       std::vector<std::thread> pool;
-      for (int t = 0; t < threads; ++t) pool.emplace_back(work, t);
+      for (int t = 0; t < threads; ++t) pool.emplace_back(work);
       for (auto& th : pool) th.join();
     }
   }

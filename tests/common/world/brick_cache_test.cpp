@@ -90,6 +90,35 @@ TEST(BrickCache, ConcurrentCallersShareOneComputation) {
   for (const auto& g : got) EXPECT_EQ(g, got[0]);
 }
 
+TEST(BrickCache, ANoWaitCallerSkipsABrickBeingComputed) {
+  BrickCache cache(1 << 20);
+  std::atomic<bool> started{false}, release{false};
+  const BrickCache::Compute slow = [&](const glm::ivec3&) {
+    started = true;
+    while (!release) std::this_thread::yield();
+    return MixedBrick(4);
+  };
+  std::thread computing([&] {
+    bool computed = false;
+    cache.Get({0, 0, 0}, slow, &computed);
+  });
+  while (!started) std::this_thread::yield();
+  bool computed = true;
+  int calls = 0;
+  const BrickCache::Compute count = [&](const glm::ivec3&) {
+    ++calls;
+    return MixedBrick(5);
+  };
+  EXPECT_EQ(cache.Get({0, 0, 0}, count, false, &computed), nullptr);  // busy: skipped
+  EXPECT_FALSE(computed);
+  EXPECT_EQ(cache.Get({1, 0, 0}, count, false, &computed)->Row(0, 0), 5u);  // free: computed
+  EXPECT_TRUE(computed);
+  release = true;
+  EXPECT_EQ(cache.Get({0, 0, 0}, count, true, &computed)->Row(0, 0), 4u);  // waits for it
+  computing.join();
+  EXPECT_EQ(calls, 1);
+}
+
 TEST(BrickCache, AZeroBudgetKeepsNothingButStillAnswers) {
   BrickCache cache(0);
   int calls = 0;
