@@ -12,9 +12,11 @@
 // thread (ns_per_voxel over the region's chunk voxels, start-up excluded), EndToEnd2Threads the
 // same on two threads sharing the field (real time). Run:
 //   build/release/bin/chunk_phase_bench
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -116,17 +118,30 @@ void BM_Phase(benchmark::State& state) {
 void BM_EndToEnd(benchmark::State& state) {
   Region& r = GetRegion(static_cast<int>(state.range(0)));
   const int threads = static_cast<int>(state.range(1));
+  // Per iteration: the threads' CPU seconds summed and the busiest thread's, and how
+  // often a thread waited for a brick another was computing. On a machine that gives
+  // the process two free cores, wall time is at least the busiest thread's CPU time
+  // plus the waits; sum / max bounds the speedup from the work's balance.
+  double cpu_sum = 0, cpu_max = 0;
+  uint64_t waits = 0;
   for (auto _ : state) {
     state.PauseTiming();
     auto field = std::make_unique<WorldField>(r.world);
     state.ResumeTiming();
     std::atomic<size_t> next{0};  // chunks handed out in key order, as generate does
+    std::mutex mutex;
+    double sum = 0, max = 0;
     const auto work = [&] {
       ChunkPipeline p(*field);
+      double cpu = 0;
       for (size_t i = next++; i < r.keys.size(); i = next++) {
         p.Run(r.keys[i]);
+        cpu += p.result().stats.cpu.Total();
         benchmark::DoNotOptimize(p.result().hash);
       }
+      const std::lock_guard<std::mutex> lock(mutex);
+      sum += cpu;
+      max = std::max(max, cpu);
     };
     if (threads == 1) {
       work();  // on the benchmark's thread, so that its CPU time is the work's
@@ -135,8 +150,15 @@ void BM_EndToEnd(benchmark::State& state) {
       for (int t = 0; t < threads; ++t) pool.emplace_back(work);
       for (auto& th : pool) th.join();
     }
+    cpu_sum += sum;
+    cpu_max += max;
+    waits += field->brick_cache_stats().waits;
   }
   SetPerChunk(state, r.keys.size());
+  const double n = static_cast<double>(state.iterations());
+  state.counters["cpu_sum_ms"] = 1e3 * cpu_sum / n;
+  state.counters["cpu_busiest_thread_ms"] = 1e3 * cpu_max / n;
+  state.counters["brick_waits"] = static_cast<double>(waits) / n;
   const double voxels = static_cast<double>(r.keys.size()) *
                         std::pow(static_cast<double>(r.world.spec().chunk_size), 3);
   state.counters["ns_per_voxel"] = benchmark::Counter(
