@@ -21,8 +21,8 @@ class SpeleothemField;
 struct Aabb {
   glm::dvec3 lo{0.0}, hi{0.0};
   bool Intersects(const Aabb& o) const {
-    return lo.x <= o.hi.x && o.lo.x <= hi.x && lo.y <= o.hi.y && o.lo.y <= hi.y && lo.z <= o.hi.z &&
-           o.lo.z <= hi.z;
+    return lo.x <= o.hi.x && o.lo.x <= hi.x && lo.y <= o.hi.y && o.lo.y <= hi.y &&
+           lo.z <= o.hi.z && o.lo.z <= hi.z;
   }
 };
 

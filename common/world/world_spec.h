@@ -49,7 +49,7 @@ struct LayoutSpec {
   int chambers_per_level = 80;
   double chamber_radius_min = 8.0, chamber_radius_max = 22.0;  // metres
   double tunnel_radius_min = 2.0, tunnel_radius_max = 3.5;     // metres
-  double tunnel_winding = 0.35;        // lateral wander of tunnel midpoints, fraction of length
+  double tunnel_winding = 0.35;  // lateral wander of tunnel midpoints, fraction of length
   int extra_connections_percent = 25;  // loops beyond the spanning tree
   int shafts_per_level = 6;            // vertical shafts joining a level to the next
 };
