@@ -2,37 +2,44 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cstddef>
 
 namespace cave {
 
 VertexAdjacency BuildAdjacency(const std::vector<Triangle>& triangles, size_t vertex_count) {
-  // Each corner of a triangle adds its two edge partners to its vertex's list: counted,
-  // placed, then every (short) list sorted and deduplicated in place.
+  // Each vertex's neighbours are the edge partners t[i - 1], t[i + 1] of its corners
+  // t[i]: the triangles are listed per vertex (counted, then placed), each vertex's
+  // partners deduplicated with a stamp and sorted.
   VertexAdjacency adj;
   std::vector<uint32_t> start(vertex_count + 1, 0);
   for (const Triangle& t : triangles) {
     for (uint32_t v : t) {
       assert(v < vertex_count);
-      start[v + 1] += 2;
+      ++start[v + 1];
     }
   }
   for (size_t v = 0; v < vertex_count; ++v) start[v + 1] += start[v];
-  std::vector<uint32_t> all(start.back());
+  std::vector<uint32_t> corner(start.back());  // (triangle << 2) | corner index
   std::vector<uint32_t> fill(start.begin(), start.end() - 1);
-  for (const Triangle& t : triangles) {
-    for (int i = 0; i < 3; ++i) {
-      const uint32_t a = t[i], b = t[(i + 1) % 3];
-      all[fill[a]++] = b;
-      all[fill[b]++] = a;
-    }
+  for (size_t t = 0; t < triangles.size(); ++t) {
+    for (uint32_t i = 0; i < 3; ++i)
+      corner[fill[triangles[t][i]]++] = static_cast<uint32_t>(t << 2 | i);
   }
+  std::vector<uint32_t> stamp(vertex_count, UINT32_MAX);
   adj.offsets.assign(vertex_count + 1, 0);
-  adj.neighbours.reserve(all.size() / 2);
+  adj.neighbours.reserve(2 * start.back());
   for (size_t v = 0; v < vertex_count; ++v) {
-    uint32_t* first = all.data() + start[v];
-    uint32_t* last = all.data() + start[v + 1];
-    std::sort(first, last);
-    adj.neighbours.insert(adj.neighbours.end(), first, std::unique(first, last));
+    const size_t first = adj.neighbours.size();
+    for (uint32_t k = start[v]; k < start[v + 1]; ++k) {
+      const Triangle& t = triangles[corner[k] >> 2];
+      const uint32_t i = corner[k] & 3;
+      for (uint32_t u : {t[(i + 2) % 3], t[(i + 1) % 3]}) {
+        if (stamp[u] == v) continue;
+        stamp[u] = static_cast<uint32_t>(v);
+        adj.neighbours.push_back(u);
+      }
+    }
+    std::sort(adj.neighbours.begin() + static_cast<std::ptrdiff_t>(first), adj.neighbours.end());
     adj.offsets[v + 1] = static_cast<uint32_t>(adj.neighbours.size());
   }
   return adj;
