@@ -60,6 +60,7 @@ cave_common_library(surface
   surface/vertex_normals.cpp)
 
 cave_common_library(world
+  world/brick_cache.cpp
   world/cave_layout.cpp
   world/primitive_index.cpp
   world/world.cpp
@@ -68,8 +69,10 @@ cave_common_library(world
 
 cave_common_library(chunk
   chunk/chunk_encoding.cpp
+  chunk/chunk_faces.cpp
   chunk/chunk_generator.cpp
   chunk/chunk_mesh.cpp
+  chunk/chunk_pipeline.cpp
   chunk/chunk_weld.cpp
   chunk/component_cleanup.cpp
   chunk/region.cpp)

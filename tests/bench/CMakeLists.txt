@@ -7,3 +7,6 @@ foreach(src ${CAVE_BENCH_SOURCES})
 endforeach()
 # The start-up benchmark loads the embedded default world through the protobuf layer.
 target_link_libraries(world_bench PRIVATE cave_proto)
+# The chunk phases run on the default world and on a spec file (cave_proto loads both).
+target_link_libraries(chunk_phase_bench PRIVATE cave_proto)
+target_compile_definitions(chunk_phase_bench PRIVATE CAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
