@@ -1,7 +1,8 @@
 # The chunk server: everything but main() is a library, so that the unit tests and the
 # fuzz target link the same code.
 find_package(nlohmann_json CONFIG REQUIRED)
-add_library(cave_server_lib STATIC chunk_cache.cpp request_handler.cpp scheduler.cpp
+add_library(cave_server_lib STATIC chunk_cache.cpp histogram.cpp prometheus_writer.cpp
+  request_handler.cpp scheduler.cpp
   server.cpp server_config.cpp server_stats.cpp session.cpp session_registry.cpp)
 target_include_directories(cave_server_lib PUBLIC ${ASIO_INCLUDE_DIR})
 target_compile_definitions(cave_server_lib PUBLIC ASIO_STANDALONE ASIO_NO_DEPRECATED)
