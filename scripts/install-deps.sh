@@ -18,6 +18,9 @@ packages=(
   nlohmann-json3-dev
   python3
   haproxy  # the balancer of scripts/cluster-local.sh and the cluster tests
+  libcivetweb-dev  # cave-server's HTTP listener (/metrics, /healthz, /readyz)
+  prometheus  # promtool and the server: the metrics tests scrape with a real Prometheus
+  libyaml-cpp-dev  # the manifest tests parse docker/ and docker/k8s/
 )
 
 missing=()

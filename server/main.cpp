@@ -2,25 +2,33 @@
 // protocol is proto/cave/protocol.proto).
 //
 //   cave-server [--world default|FILE] [--host 127.0.0.1] [--port 7777] [--threads N]
-//               [--cache-mb M] [--config FILE] [--log-level LEVEL]
+//               [--cache-mb M] [--config FILE] [--log-level LEVEL] [--log-format text|json]
+//               [--http-port N] [--http-host 127.0.0.1]
 //
-// Prints `listening on HOST:PORT` (the real port for --port 0) once it accepts, and on
-// SIGINT/SIGTERM shuts down gracefully and prints `stats {JSON}` (server_stats.h), both
-// on stdout; logs go to stderr. Exit status: 0 after a shutdown, 2 for bad arguments, a
-// bad config or a bad world, 1 if it cannot listen.
+// Prints `listening on HOST:PORT` (the real port for --port 0) once it accepts, then
+// `http on HOST:PORT` if --http-port was given (server/http_listener.h: /metrics,
+// /healthz, /readyz), and on SIGINT/SIGTERM shuts down gracefully (the HTTP listener
+// stays up, /readyz 503, until the drain is over) and prints `stats {JSON}`
+// (server_stats.h), all on stdout; logs go to stderr (server/structured_log.h). Exit
+// status: 0 after a shutdown, 2 for bad arguments, a bad config or a bad world, 1 if
+// it cannot listen.
+#include <charconv>
+#include <cstdint>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include "common/world/world.h"
 #include "proto/protobuf_logging.h"
 #include "proto/world_spec_convert.h"
+#include "server/http_listener.h"
 #include "server/server.h"
 #include "server/server_config.h"
+#include "server/structured_log.h"
 
 namespace {
 
@@ -34,7 +42,18 @@ void PrintUsage() {
       "  --cache-mb M          budget of the chunk cache in MiB (256)\n"
       "  --config FILE         limits as `key = value` lines (server/server_config.h)\n"
       "  --log-level LEVEL     trace|debug|info|warn|error|critical|off (info)\n"
+      "  --log-format FORMAT   text|json: json is one object per line (text)\n"
+      "  --http-port N         serve /metrics, /healthz, /readyz over HTTP; 0 for any\n"
+      "                        free port (off unless given)\n"
+      "  --http-host ADDRESS   address of the HTTP listener (127.0.0.1)\n"
       "Runs until SIGINT or SIGTERM.");
+}
+
+// A whole number in 0..65535.
+bool ParsePort(const std::string& text, uint32_t* port) {
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, *port);
+  return !text.empty() && ec == std::errc() && ptr == end && *port <= 65535;
 }
 
 int Fail(const std::string& message) {
@@ -52,7 +71,8 @@ int main(int argc, char** argv) {
                                                               {"--threads", "worker_threads"},
                                                               {"--cache-mb", "cache_mb"}};
   std::vector<std::pair<std::string, std::string>> overrides;
-  std::string world_name = "default", config_path, log_level = "info";
+  std::string world_name = "default", config_path, log_level = "info", log_format = "text";
+  std::string http_host = "127.0.0.1", http_port;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--help" || arg == "-h") {
@@ -78,12 +98,26 @@ int main(int argc, char** argv) {
       config_path = value;
     } else if (arg == "--log-level") {
       log_level = value;
+    } else if (arg == "--log-format") {
+      log_format = value;
+    } else if (arg == "--http-port") {
+      http_port = value;
+    } else if (arg == "--http-host") {
+      http_host = value;
     } else if (!known) {
       return Fail("unknown argument '" + arg + "' (see --help)");
     }
   }
 
-  spdlog::set_default_logger(spdlog::stderr_color_mt("cave-server"));
+  cave::LogFormat format;
+  if (!cave::ParseLogFormat(log_format, &format)) {
+    return Fail("unknown log format '" + log_format + "' (text or json)");
+  }
+  uint32_t http_port_number = 0;
+  if (!http_port.empty() && !ParsePort(http_port, &http_port_number)) {
+    return Fail("bad --http-port '" + http_port + "' (0..65535)");
+  }
+  cave::InstallLogger(format);
   const spdlog::level::level_enum level = spdlog::level::from_str(log_level);
   if (level == spdlog::level::off && log_level != "off") {
     return Fail("unknown log level '" + log_level + "'");
@@ -110,8 +144,19 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::printf("listening on %s:%u\n", config.host.c_str(), static_cast<unsigned>(server.port()));
+  std::unique_ptr<cave::HttpListener> http;
+  if (!http_port.empty()) {
+    http = std::make_unique<cave::HttpListener>(cave::HttpListener::Routes{
+        [&server] { return server.MetricsText(); }, [&server] { return server.NotReady(); }});
+    if (!http->Start(http_host, static_cast<uint16_t>(http_port_number), &error)) {
+      std::fprintf(stderr, "cave-server: %s\n", error.c_str());
+      return 1;
+    }
+    std::printf("http on %s:%u\n", http_host.c_str(), static_cast<unsigned>(http->port()));
+  }
   std::fflush(stdout);
   const std::string stats = server.Run();
+  if (http) http->Stop();  // after the drain: /readyz said 503 all through it
   std::printf("stats %s\n", stats.c_str());
   std::fflush(stdout);
   return 0;

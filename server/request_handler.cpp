@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include "common/chunk/region.h"
+#include "server/structured_log.h"
 
 namespace cave {
 namespace {
@@ -28,6 +29,10 @@ std::string Printable(const std::string& s) {
   return out;
 }
 
+double SecondsSince(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
 }  // namespace
 
 RequestHandler::RequestHandler(const ServerConfig& config, p::WorldInfo world, uint64_t connection,
@@ -47,6 +52,7 @@ RequestHandler::~RequestHandler() {
 
 void RequestHandler::OnMessage(const p::ClientMessage& message) {
   if (closed_) return;
+  if (stats_) stats_->CountMessage(message);
   if (const auto* hello = std::get_if<p::Hello>(&message)) {
     OnHello(*hello);
     return;
@@ -125,10 +131,12 @@ void RequestHandler::OnRegion(const p::RegionRequest& request) {
   r.keys = std::move(*keys);
   for (const p::HeldChunk& h : request.held) r.held[h.key] = h.hash;
   r.cancelled = std::make_shared<std::atomic<bool>>(false);
+  r.accepted = std::chrono::steady_clock::now();
   spdlog::debug("connection {}: request {} for {} chunks ({} held)", connection_, id, r.keys.size(),
                 r.held.size());
   requests_.emplace(id, std::move(r));
   if (stats_) stats_->requests.fetch_add(1, std::memory_order_relaxed);
+  ++totals_.requests;
   Pump();
 }
 
@@ -254,11 +262,16 @@ void RequestHandler::Flush(Requests::iterator it) {
     if (held != r.held.end() && held->second == c.hash) {
       ++r.skipped;
       if (stats_) stats_->chunks_skipped.fetch_add(1, std::memory_order_relaxed);
+      ++totals_.chunks_skipped;
     } else {
       if (Congested()) break;
       output_->Send(p::ChunkData{it->first, key, c.hash, c.empty, c.bytes});
+      if (stats_ && r.sent == 0) {
+        stats_->first_chunk_latency.Observe(SecondsSince(r.accepted));
+      }
       ++r.sent;
-      if (stats_) stats_->chunks_sent.fetch_add(1, std::memory_order_relaxed);
+      ++totals_.chunks_sent;
+      if (stats_) stats_->CountChunkSent(WireEncoding::kRaw, c.bytes.size());
     }
     r.ready.erase(ready);
     ++r.finished;
@@ -291,6 +304,16 @@ void RequestHandler::Finish(Requests::iterator it, bool cancelled) {
   assert(in_flight_ >= r.ready.size());
   in_flight_ -= r.ready.size();
   r.cancelled->store(true, std::memory_order_release);
+  const double seconds = SecondsSince(r.accepted);
+  if (stats_ && !cancelled) stats_->region_latency.Observe(seconds);
+  LogEvent(spdlog::level::debug, "request_done",
+           {{"connection", connection_},
+            {"request", it->first},
+            {"cancelled", cancelled},
+            {"seconds", seconds},
+            {"chunks", r.keys.size()},
+            {"sent", r.sent},
+            {"skipped", r.skipped}});
   output_->Send(p::RegionComplete{it->first, static_cast<uint32_t>(r.keys.size()), r.sent,
                                   r.skipped, cancelled});
   requests_.erase(it);
@@ -339,6 +362,7 @@ void RequestHandler::SendError(uint32_t request_id, p::ErrorCode code, const std
   spdlog::debug("connection {}: error {} ({}){}", connection_, p::ErrorCodeName(code), message,
                 fatal ? ", closing" : "");
   if (stats_) stats_->CountError(code);
+  ++totals_.errors;
   output_->Send(p::Error{request_id, code, message, fatal});
 }
 

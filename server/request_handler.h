@@ -34,6 +34,7 @@
 // `post`.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -107,6 +108,14 @@ class RequestHandler {
   // The server owes the client something: open requests or chunks in flight.
   bool busy() const { return !requests_.empty() || in_flight_ > 0; }
 
+  // What this connection got, for its closing log line.
+  struct Totals {
+    uint64_t requests = 0;  // RegionRequests accepted
+    uint64_t chunks_sent = 0, chunks_skipped = 0;
+    uint64_t errors = 0;  // Error messages sent
+  };
+  const Totals& totals() const { return totals_; }
+
  private:
   struct Request {
     uint64_t serial = 0;         // tells a reused id's callbacks from the old ones
@@ -118,6 +127,7 @@ class RequestHandler {
     std::map<size_t, std::shared_ptr<const CachedChunk>> ready;  // arrived, not yet sent
     uint32_t sent = 0, skipped = 0;
     CancelFlag cancelled;
+    std::chrono::steady_clock::time_point accepted;  // for the latency histograms
   };
   using Requests = std::map<uint32_t, Request>;
 
@@ -162,6 +172,7 @@ class RequestHandler {
   // whose jobs have not come back yet (they still hold a place in the scheduler).
   size_t in_flight_ = 0;
   uint32_t next_turn_ = 0;  // submission resumes at the first request id >= this
+  Totals totals_;
 };
 
 }  // namespace cave

@@ -92,7 +92,11 @@ void Scheduler::Work() {
       }
     }
     for (ChunkJob& j : skipped) j.done(nullptr);
-    if (have) cache_->Get(job.key, std::move(job.done));
+    if (have) {
+      running_.fetch_add(1, std::memory_order_relaxed);
+      cache_->Get(job.key, std::move(job.done));
+      running_.fetch_sub(1, std::memory_order_relaxed);
+    }
   }
 }
 

@@ -13,6 +13,7 @@
 // Thread safety: Submit and Sweep from any thread; Stop from one (not a worker).
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -44,6 +45,8 @@ class Scheduler : public ChunkSource {
 
   // Jobs queued and not yet started.
   size_t queued() const;
+  // Jobs a worker is running now (generating, or waiting on the cache).
+  size_t running() const { return running_.load(std::memory_order_relaxed); }
 
  private:
   struct Queued {
@@ -61,6 +64,7 @@ class Scheduler : public ChunkSource {
   std::deque<uint64_t> turns_;                      // connections with queued jobs, in turn
   uint64_t sequence_ = 0;
   size_t queued_ = 0;
+  std::atomic<size_t> running_{0};
   bool stopping_ = false;
   std::vector<std::thread> workers_;
 };

@@ -8,6 +8,7 @@
 
 #include "common/chunk/chunk_encoding.h"
 #include "common/chunk/chunk_generator.h"
+#include "server/metrics.h"
 
 namespace cave {
 namespace {
@@ -44,7 +45,12 @@ Server::Server(const ServerConfig& config, const World& world)
       cache_(config.cache_mb << 20,
              [this](const ChunkKey& key) {
                const GeneratedChunk g = GenerateChunk(field_, key);
-               return CachedChunk{g.hash, g.mesh.empty(), EncodeChunk(g.mesh, kGeneratorVersion)};
+               const auto start = std::chrono::steady_clock::now();
+               CachedChunk c{g.hash, g.mesh.empty(), EncodeChunk(g.mesh, kGeneratorVersion)};
+               const std::chrono::duration<double> encode =
+                   std::chrono::steady_clock::now() - start;
+               stats_.ObserveGeneration(g.stats, encode.count(), c.bytes.size());
+               return c;
              }),
       scheduler_(&cache_, static_cast<int>(WorkerThreads(config))),
       registry_(config.max_connections, &stats_),
@@ -96,6 +102,7 @@ std::string Server::Run() {
     BeginShutdown();
   });
   Accept();
+  serving_ = true;
   spdlog::info("serving '{}' with {} workers, {} I/O threads, cache {} MiB", info_.world_name,
                WorkerThreads(config_), config_.io_threads, config_.cache_mb);
   std::vector<std::thread> threads;
@@ -105,6 +112,24 @@ std::string Server::Run() {
   scheduler_.Stop();
   spdlog::info("stopped");
   return stats_.Json(cache_.counters());
+}
+
+std::string Server::MetricsText() const {
+  MetricsView view;
+  view.stats = &stats_;
+  view.world = &info_;
+  view.cache = cache_.counters();
+  view.open_connections = registry_.live();
+  view.jobs_queued = scheduler_.queued();
+  view.jobs_running = scheduler_.running();
+  view.draining = draining_;
+  return RenderMetrics(view);
+}
+
+std::string Server::NotReady() const {
+  if (draining_) return "draining";
+  if (!serving_) return "starting";
+  return "";
 }
 
 void Server::Accept() {
@@ -128,6 +153,9 @@ void Server::Accept() {
 void Server::BeginShutdown() {
   if (shutting_down_) return;
   shutting_down_ = true;
+  // First of all: /readyz answers 503 from now on, while the HTTP listener stays open
+  // until the drain is over, so that balancers and probes see the replica leave.
+  draining_ = true;
   std::error_code ignored;
   acceptor_.close(ignored);
   accept_timer_.cancel();

@@ -8,6 +8,7 @@
 // Thread safety: construct, Listen and Run from one thread; Run blocks.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -49,6 +50,12 @@ class Server {
   // as one line of JSON (ServerStats::Json).
   std::string Run();
 
+  // The Prometheus exposition of the live statistics (metrics.h). Any thread.
+  std::string MetricsText() const;
+  // Empty while the server accepts connections; otherwise why not ("starting",
+  // "draining"): what /readyz answers. Any thread.
+  std::string NotReady() const;
+
  private:
   void Accept();
   void BeginShutdown();
@@ -70,6 +77,9 @@ class Server {
   SessionContext context_;
   uint64_t next_session_ = 0;
   bool shutting_down_ = false;
+  // For other threads (the HTTP listener): Run has started accepting; shutdown began.
+  std::atomic<bool> serving_{false};
+  std::atomic<bool> draining_{false};
 };
 
 }  // namespace cave

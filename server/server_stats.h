@@ -1,22 +1,57 @@
-// The server's counters, printed as one `stats {JSON}` line on shutdown (the contract
-// the integration tests read) and kept cheap enough to bump on every chunk.
+// The server's counters and histograms: printed as one `stats {JSON}` line on shutdown
+// (the contract the integration tests read) and exported by GET /metrics (metrics.h),
+// kept cheap enough to bump on every chunk.
+//
+// Label sets are bounded by construction: every labelled counter is an array indexed by
+// a closed enum (message kind, bad-frame reason, wire encoding, error code, generation
+// phase); nothing is keyed by a chunk or a client.
 //
 // Thread safety: every counter is atomic (relaxed: they are statistics, not
-// synchronisation); Json() may run while others count.
+// synchronisation) and every histogram lock-free (histogram.h); Json() may run while
+// others count.
 #pragma once
 
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <memory>
 #include <string>
 
+#include "common/chunk/chunk_generator.h"
 #include "common/protocol/messages.h"
+#include "server/histogram.h"
 
 namespace cave {
 
 struct CacheCounters;
 
+// Client messages by kind: the alternatives of protocol::ClientMessage, in its order.
+enum class MessageKind { kHello, kRegion, kCancel, kPing };
+inline constexpr size_t kMessageKinds = 4;
+const char* MessageKindName(MessageKind kind);  // "hello", "region", "cancel", "ping"
+
+// Why a frame was rejected below the message level (session.h, Reading).
+enum class BadFrameReason { kBadLength, kZeroLength, kTooLarge, kTruncated, kUnparsable };
+inline constexpr size_t kBadFrameReasons = 5;
+// "bad_length", "zero_length", "too_large", "truncated" (the stream ended inside a
+// frame), "unparsable" (not a ClientMessage).
+const char* BadFrameReasonName(BadFrameReason reason);
+
+// How a chunk's mesh travels in ChunkData. Only the canonical encoding exists; a new
+// encoding adds a value here, its name in WireEncodingName and one to kWireEncodings.
+enum class WireEncoding { kRaw };
+inline constexpr size_t kWireEncodings = 1;
+const char* WireEncodingName(WireEncoding encoding);  // "raw"
+
+// The timed phases of GenerateChunk (ChunkStats); kOther is the rest of its total.
+enum class GenerationPhase { kClassify, kCleanup, kOctree, kMesh, kSmooth, kOther };
+inline constexpr size_t kGenerationPhases = 6;
+// "classify", "cleanup", "octree", "mesh", "smooth", "other".
+const char* GenerationPhaseName(GenerationPhase phase);
+
 struct ServerStats {
+  ServerStats();
+
   std::atomic<uint64_t> connections_accepted{0};  // admitted sessions
   std::atomic<uint64_t> connections_rejected{0};  // turned away with SERVER_FULL
   std::atomic<uint64_t> requests{0};              // RegionRequests accepted
@@ -25,12 +60,38 @@ struct ServerStats {
   std::atomic<uint64_t> bytes_sent{0};      // written to sockets, framing included
   // Errors sent, by ErrorCode value (every code protocol.proto defines fits).
   std::array<std::atomic<uint64_t>, 16> errors{};
+  // Client messages received (parsed), by MessageKind.
+  std::array<std::atomic<uint64_t>, kMessageKinds> messages{};
+  // Frames rejected, by BadFrameReason.
+  std::array<std::atomic<uint64_t>, kBadFrameReasons> bad_frames{};
+  // Chunk mesh bytes in ChunkData messages sent (framing excluded), by WireEncoding.
+  std::array<std::atomic<uint64_t>, kWireEncodings> chunk_bytes_sent{};
+
+  // From accepting a RegionRequest to its RegionComplete, for requests that completed
+  // (not cancelled).
+  Histogram region_latency;
+  // From accepting a RegionRequest to its first ChunkData.
+  Histogram first_chunk_latency;
+  // GenerateChunk's seconds per phase, by GenerationPhase.
+  std::array<std::unique_ptr<Histogram>, kGenerationPhases> generation;
+  // EncodeChunk's seconds per chunk.
+  Histogram encode_seconds;
+  // Encoded bytes per triangle of each generated chunk with triangles.
+  Histogram bytes_per_triangle;
 
   void CountError(protocol::ErrorCode code);
+  void CountMessage(const protocol::ClientMessage& message);
+  void CountBadFrame(BadFrameReason reason);
+  // A ChunkData with `bytes` of mesh in `encoding` was queued for a client.
+  void CountChunkSent(WireEncoding encoding, uint64_t bytes);
+  // One generated chunk: its phases, the encoder's time and the encoding's size.
+  void ObserveGeneration(const ChunkStats& stats, double encode_seconds, uint64_t encoded_bytes);
 
   // {"connections_accepted": N, ..., "chunks_generated", "cache_hits",
-  //  "single_flight_joins" (from `cache`), ..., "errors": {"bad_frame": N, ...}}; errors
-  // lists only codes that occurred, by ErrorCodeName.
+  //  "single_flight_joins" (from `cache`), ..., "errors": {"bad_frame": N, ...},
+  //  "region_latency_seconds": {"count": N, "sum": S},
+  //  "time_to_first_chunk_seconds": {"count": N, "sum": S}}; errors lists only codes
+  // that occurred, by ErrorCodeName.
   std::string Json(const CacheCounters& cache) const;
 };
 

@@ -10,6 +10,7 @@
 
 #include "proto/protocol_convert.h"
 #include "server/session_registry.h"
+#include "server/structured_log.h"
 
 namespace cave {
 namespace {
@@ -60,6 +61,13 @@ void Session::Start(bool admitted) {
     self->ArmTimer(self->accepted_ +
                    std::chrono::milliseconds(self->context_.config->handshake_timeout_ms));
     self->Read();
+    std::error_code peer_ec;
+    const auto peer = self->socket_.remote_endpoint(peer_ec);
+    LogEvent(spdlog::level::info, "connection_opened",
+             {{"connection", self->id_},
+              {"peer", peer_ec ? std::string("?")
+                               : peer.address().to_string() + ":" + std::to_string(peer.port())},
+              {"admitted", admitted}});
     if (!admitted) {
       self->handler_->OnFatal(p::ErrorCode::kServerFull,
                               "the server is at its limit of " +
@@ -116,6 +124,7 @@ void Session::OnWrite(const std::error_code& ec, size_t n, size_t frames) {
   queue_.erase(queue_.begin(), queue_.begin() + static_cast<ptrdiff_t>(frames));
   queued_bytes_ -= n;
   context_.stats->bytes_sent.fetch_add(n, std::memory_order_relaxed);
+  bytes_out_ += n;
   last_write_ = Clock::now();
   if (!queue_.empty()) {
     Write();
@@ -159,6 +168,7 @@ void Session::OnRead(const std::error_code& ec, size_t n) {
   if (ec == asio::error::eof) {
     peer_eof_ = true;
     if (!closing_ && decoder_.buffered() > 0) {
+      context_.stats->CountBadFrame(BadFrameReason::kTruncated);
       handler_->OnFatal(p::ErrorCode::kBadFrame, "the stream ended inside a frame");
     }
     MaybeFinish();
@@ -169,6 +179,7 @@ void Session::OnRead(const std::error_code& ec, size_t n) {
     CloseSocket();
     return;
   }
+  bytes_in_ += n;
   if (!closing_) {
     decoder_.Feed(read_buffer_.data(), n);
     Decode();
@@ -191,16 +202,20 @@ void Session::Decode() {
       if (auto message = ParseClientMessage(payload, &error)) {
         handler_->OnMessage(*message);
       } else {
+        context_.stats->CountBadFrame(BadFrameReason::kUnparsable);
         handler_->OnBadMessage(error);
       }
     } else if (status == FrameDecoder::Status::kTooLarge) {
+      context_.stats->CountBadFrame(BadFrameReason::kTooLarge);
       handler_->OnFatal(p::ErrorCode::kFrameTooLarge,
                         "a frame of " + std::to_string(decoder_.announced()) +
                             " bytes; the limit is " +
                             std::to_string(context_.config->max_frame_bytes));
     } else if (status == FrameDecoder::Status::kBadLength) {
+      context_.stats->CountBadFrame(BadFrameReason::kBadLength);
       handler_->OnFatal(p::ErrorCode::kBadFrame, "malformed frame length prefix");
     } else {
+      context_.stats->CountBadFrame(BadFrameReason::kZeroLength);
       handler_->OnFatal(p::ErrorCode::kBadFrame, "zero-length frame");
     }
   }
@@ -274,7 +289,19 @@ void Session::CloseSocket() {
   timer_.cancel();
   if (handler_) handler_->OnClosed();
   context_.registry->Remove(id_);
-  spdlog::debug("connection {}: closed", id_);
+  nlohmann::ordered_json totals = {
+      {"connection", id_},
+      {"seconds", std::chrono::duration<double>(Clock::now() - accepted_).count()},
+      {"bytes_in", bytes_in_},
+      {"bytes_out", bytes_out_}};
+  if (handler_) {
+    const RequestHandler::Totals& t = handler_->totals();
+    totals["requests"] = t.requests;
+    totals["chunks_sent"] = t.chunks_sent;
+    totals["chunks_skipped"] = t.chunks_skipped;
+    totals["errors"] = t.errors;
+  }
+  LogEvent(spdlog::level::info, "connection_closed", totals);
 }
 
 }  // namespace cave

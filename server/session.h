@@ -117,6 +117,7 @@ class Session : public std::enable_shared_from_this<Session>, private HandlerOut
   Clock::time_point last_write_;  // last write completion, or the start of a fresh write
   Clock::time_point armed_for_;   // the timer's current expiry
   std::optional<Clock::time_point> frame_start_;  // a partial frame is buffered
+  uint64_t bytes_in_ = 0, bytes_out_ = 0;         // for the closing log line
 };
 
 }  // namespace cave

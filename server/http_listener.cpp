@@ -1,0 +1,117 @@
+#include "server/http_listener.h"
+
+#include <cstring>
+#include <string_view>
+#include <utility>
+
+#include <civetweb.h>
+#include <spdlog/spdlog.h>
+
+namespace cave {
+namespace {
+
+// Two threads: Prometheus scrapes one connection at a time and probes are seconds
+// apart, so two keep a slow scrape from delaying a probe without idle threads.
+constexpr const char* kThreads = "2";
+// A client that does not send its request within this time is dropped.
+constexpr const char* kRequestTimeoutMs = "5000";
+
+void Reply(mg_connection* conn, int status, const char* reason, const char* type,
+           const std::string& body, bool head, const char* extra_headers = "") {
+  mg_printf(conn,
+            "HTTP/1.1 %d %s\r\nContent-Type: %s\r\nContent-Length: %zu\r\n"
+            "Cache-Control: no-store\r\n%sConnection: close\r\n\r\n",
+            status, reason, type, body.size(), extra_headers);
+  if (!head) mg_write(conn, body.data(), body.size());
+}
+
+int LogMessage(const mg_connection*, const char* message) {
+  spdlog::warn("http: {}", message);
+  return 1;  // handled: civetweb prints nothing itself
+}
+
+}  // namespace
+
+HttpListener::HttpListener(Routes routes) : routes_(std::move(routes)) {
+  mg_init_library(0);
+}
+
+HttpListener::~HttpListener() {
+  Stop();
+  mg_exit_library();
+}
+
+bool HttpListener::Start(const std::string& host, uint16_t port, std::string* error) {
+  if (host.empty() || host.find_first_of(":,[] ") != std::string::npos) {
+    *error = "bad --http-host '" + host + "' (an IPv4 address)";
+    return false;
+  }
+  const std::string ports = host + ":" + std::to_string(port);
+  const char* options[] = {
+      "listening_ports", ports.c_str(),       "num_threads", kThreads, "request_timeout_ms",
+      kRequestTimeoutMs, "enable_keep_alive", "no",          nullptr};
+  mg_callbacks callbacks;
+  std::memset(&callbacks, 0, sizeof callbacks);
+  callbacks.log_message = LogMessage;
+  mg_init_data init{&callbacks, this, options};
+  char text[256] = "";
+  unsigned code = 0;
+  mg_error_data error_data{&code, text, sizeof text};
+  context_ = mg_start2(&init, &error_data);
+  if (!context_) {
+    *error = "cannot listen for HTTP on " + ports + ": " + (text[0] ? text : "unknown error");
+    return false;
+  }
+  mg_server_port bound[1];
+  if (mg_get_server_ports(context_, 1, bound) < 1) {
+    Stop();
+    *error = "cannot learn the HTTP port";
+    return false;
+  }
+  port_ = static_cast<uint16_t>(bound[0].port);
+  mg_set_request_handler(context_, "/", &HttpListener::Handle, this);
+  return true;
+}
+
+void HttpListener::Stop() {
+  if (!context_) return;
+  mg_stop(context_);
+  context_ = nullptr;
+}
+
+int HttpListener::Handle(mg_connection* conn, void* self) {
+  return static_cast<HttpListener*>(self)->Answer(conn);
+}
+
+int HttpListener::Answer(mg_connection* conn) {
+  const mg_request_info* request = mg_get_request_info(conn);
+  const std::string_view method = request->request_method ? request->request_method : "";
+  const std::string_view path = request->local_uri ? request->local_uri : "";
+  const bool head = method == "HEAD";
+  const char* text = "text/plain; charset=utf-8";
+  if (path != "/metrics" && path != "/healthz" && path != "/readyz") {
+    Reply(conn, 404, "Not Found", text, "not found\n", head);
+    return 404;
+  }
+  if (method != "GET" && !head) {
+    Reply(conn, 405, "Method Not Allowed", text, "use GET\n", false, "Allow: GET, HEAD\r\n");
+    return 405;
+  }
+  if (path == "/metrics") {
+    Reply(conn, 200, "OK", "text/plain; version=0.0.4; charset=utf-8", routes_.metrics(), head);
+    return 200;
+  }
+  if (path == "/healthz") {
+    Reply(conn, 200, "OK", text, "ok\n", head);
+    return 200;
+  }
+  const std::string why = routes_.not_ready();
+  if (!why.empty()) {
+    Reply(conn, 503, "Service Unavailable", text, why + "\n", head);
+    return 503;
+  }
+  Reply(conn, 200, "OK", text, "ready\n", head);
+  return 200;
+}
+
+}  // namespace cave

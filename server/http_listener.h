@@ -1,0 +1,63 @@
+// cave-server's HTTP listener (--http-port): GET /metrics, /healthz and /readyz, on
+// civetweb (Debian's libcivetweb, a C library with its own small thread pool).
+//
+// Why civetweb: it serves HTTP, WebSocket upgrades and static files from one listener,
+// which the browser viewer needs on the same port; websocketpp 0.8.2 (the other
+// well-kept Debian option) does not compile against standalone Asio 1.22 with
+// ASIO_NO_DEPRECATED (it uses io_service and the removed strand API) nor as C++20.
+// civetweb's threads never touch the server's Asio objects: the routes only read
+// thread-safe state (atomics and locked snapshots).
+//
+// Routes (exact paths; GET and HEAD; other methods 405, unknown paths 404):
+//  - /metrics: 200, `metrics()`, Content-Type text/plain; version=0.0.4 (Prometheus);
+//  - /healthz: 200 "ok" while the process answers at all (liveness);
+//  - /readyz:  200 "ready" if `not_ready()` is empty, else 503 with that reason
+//              (startup, draining after SIGTERM: readiness).
+// Responses carry Content-Length and close the connection (no keep-alive: scrapes and
+// probes are seconds apart).
+//
+// Thread safety: Start and Stop from one thread; the route callbacks run on civetweb's
+// threads, concurrently, until Stop returns.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+struct mg_context;
+struct mg_connection;
+
+namespace cave {
+
+class HttpListener {
+ public:
+  struct Routes {
+    std::function<std::string()> metrics;    // the exposition text
+    std::function<std::string()> not_ready;  // empty when ready
+  };
+
+  explicit HttpListener(Routes routes);
+  // Stop().
+  ~HttpListener();
+
+  HttpListener(const HttpListener&) = delete;
+  HttpListener& operator=(const HttpListener&) = delete;
+
+  // Listens on host:port (an IPv4 address; port 0 for any free one) and starts
+  // answering. False with *error if the address is bad or cannot be bound.
+  bool Start(const std::string& host, uint16_t port, std::string* error);
+  // The bound port (the real one for port 0); 0 before Start.
+  uint16_t port() const { return port_; }
+  // Closes the listener after the requests being answered; idempotent.
+  void Stop();
+
+ private:
+  static int Handle(mg_connection* conn, void* self);
+  int Answer(mg_connection* conn);
+
+  const Routes routes_;
+  mg_context* context_ = nullptr;
+  uint16_t port_ = 0;
+};
+
+}  // namespace cave
