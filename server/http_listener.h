@@ -48,7 +48,9 @@ class HttpListener {
   bool Start(const std::string& host, uint16_t port, std::string* error);
   // The bound port (the real one for port 0); 0 before Start.
   uint16_t port() const { return port_; }
-  // Closes the listener after the requests being answered; idempotent.
+  // Closes the listener after the requests being answered; idempotent. Takes up to
+  // 2 s: civetweb's accepting thread polls its sockets in 2 s quanta (a compile-time
+  // constant of the library) and notices the stop only at the end of one.
   void Stop();
 
  private:

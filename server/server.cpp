@@ -87,6 +87,9 @@ bool Server::Listen(std::string* error) {
     *error = "cannot listen on " + where + ": " + ec.message();
     return false;
   }
+  // Ready from here: the world is built, the cache and workers exist, and connections
+  // wait in the listen backlog until Run accepts them a moment later.
+  listening_ = true;
   return true;
 }
 
@@ -102,7 +105,6 @@ std::string Server::Run() {
     BeginShutdown();
   });
   Accept();
-  serving_ = true;
   spdlog::info("serving '{}' with {} workers, {} I/O threads, cache {} MiB", info_.world_name,
                WorkerThreads(config_), config_.io_threads, config_.cache_mb);
   std::vector<std::thread> threads;
@@ -128,7 +130,7 @@ std::string Server::MetricsText() const {
 
 std::string Server::NotReady() const {
   if (draining_) return "draining";
-  if (!serving_) return "starting";
+  if (!listening_) return "starting";
   return "";
 }
 

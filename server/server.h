@@ -52,8 +52,8 @@ class Server {
 
   // The Prometheus exposition of the live statistics (metrics.h). Any thread.
   std::string MetricsText() const;
-  // Empty while the server accepts connections; otherwise why not ("starting",
-  // "draining"): what /readyz answers. Any thread.
+  // Empty once Listen succeeded and until the shutdown begins; otherwise why not
+  // ("starting", "draining"): what /readyz answers. Any thread.
   std::string NotReady() const;
 
  private:
@@ -77,8 +77,8 @@ class Server {
   SessionContext context_;
   uint64_t next_session_ = 0;
   bool shutting_down_ = false;
-  // For other threads (the HTTP listener): Run has started accepting; shutdown began.
-  std::atomic<bool> serving_{false};
+  // For other threads (the HTTP listener): Listen succeeded; shutdown began.
+  std::atomic<bool> listening_{false};
   std::atomic<bool> draining_{false};
 };
 

@@ -5,7 +5,8 @@
 // line by line with a timeout and its stderr in a file; the destructor kills (SIGKILL)
 // and reaps a child still running, so a failing test leaves neither strays nor zombies.
 // ServerProcess starts cave-server on 127.0.0.1 with --port 0, learns the port from its
-// `listening on 127.0.0.1:PORT` line, and stops it with SIGTERM, collecting its
+// `listening on 127.0.0.1:PORT` line (and, given --http-port, the HTTP port from its
+// `http on 127.0.0.1:PORT` line), and stops it with SIGTERM, collecting its
 // `stats {JSON}` line and exit code.
 //
 // Thread safety: each object belongs to one thread.
@@ -19,6 +20,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cstring>
@@ -232,6 +234,17 @@ class ServerProcess {
       return false;
     }
     port_ = static_cast<uint16_t>(std::stoi(line->substr(prefix.size())));
+    if (std::find(flags.begin(), flags.end(), "--http-port") != flags.end()) {
+      const std::optional<std::string> http = process_.ReadLine(timeout);
+      const std::string http_prefix = "http on 127.0.0.1:";
+      if (!http || http->rfind(http_prefix, 0) != 0) {
+        *error = "no '" + http_prefix + "PORT' line from cave-server (got '" + http.value_or("") +
+                 "'); its log:\n" + Log();
+        process_.Kill();
+        return false;
+      }
+      http_port_ = static_cast<uint16_t>(std::stoi(http->substr(http_prefix.size())));
+    }
     return port_ != 0;
   }
 
@@ -261,6 +274,10 @@ class ServerProcess {
   }
 
   uint16_t port() const { return port_; }
+  // The HTTP listener's port (0 unless started with --http-port).
+  uint16_t http_port() const { return http_port_; }
+  // Whether the process has exited (reaped), without waiting.
+  bool Exited() { return process_.Wait(milliseconds(0)).has_value(); }
   std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
   pid_t pid() const { return process_.pid(); }
   // The server's stderr (its log) so far.
@@ -270,6 +287,7 @@ class ServerProcess {
   ChildProcess process_;
   std::string log_path_;
   uint16_t port_ = 0;
+  uint16_t http_port_ = 0;
   bool terminated_ = false;
 };
 
