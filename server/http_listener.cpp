@@ -101,16 +101,12 @@ int HttpListener::Answer(mg_connection* conn) {
     Reply(conn, 200, "OK", "text/plain; version=0.0.4; charset=utf-8", routes_.metrics(), head);
     return 200;
   }
-  if (path == "/healthz") {
-    Reply(conn, 200, "OK", text, "ok\n", head);
-    return 200;
-  }
-  const std::string why = routes_.not_ready();
+  const std::string why = path == "/healthz" ? routes_.not_alive() : routes_.not_ready();
   if (!why.empty()) {
     Reply(conn, 503, "Service Unavailable", text, why + "\n", head);
     return 503;
   }
-  Reply(conn, 200, "OK", text, "ready\n", head);
+  Reply(conn, 200, "OK", text, path == "/healthz" ? "ok\n" : "ready\n", head);
   return 200;
 }
 

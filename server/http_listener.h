@@ -10,7 +10,8 @@
 //
 // Routes (exact paths; GET and HEAD; other methods 405, unknown paths 404):
 //  - /metrics: 200, `metrics()`, Content-Type text/plain; version=0.0.4 (Prometheus);
-//  - /healthz: 200 "ok" while the process answers at all (liveness);
+//  - /healthz: 200 "ok" if `not_alive()` is empty, else 503 with that reason
+//              (liveness: the server's event loop still turns);
 //  - /readyz:  200 "ready" if `not_ready()` is empty, else 503 with that reason
 //              (startup, draining after SIGTERM: readiness).
 // Responses carry Content-Length and close the connection (no keep-alive: scrapes and
@@ -34,6 +35,7 @@ class HttpListener {
   struct Routes {
     std::function<std::string()> metrics;    // the exposition text
     std::function<std::string()> not_ready;  // empty when ready
+    std::function<std::string()> not_alive;  // empty when alive
   };
 
   explicit HttpListener(Routes routes);

@@ -147,7 +147,8 @@ int main(int argc, char** argv) {
   std::unique_ptr<cave::HttpListener> http;
   if (!http_port.empty()) {
     http = std::make_unique<cave::HttpListener>(cave::HttpListener::Routes{
-        [&server] { return server.MetricsText(); }, [&server] { return server.NotReady(); }});
+        [&server] { return server.MetricsText(); }, [&server] { return server.NotReady(); },
+        [&server] { return server.NotAlive(); }});
     if (!http->Start(http_host, static_cast<uint16_t>(http_port_number), &error)) {
       std::fprintf(stderr, "cave-server: %s\n", error.c_str());
       return 1;

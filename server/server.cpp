@@ -58,7 +58,8 @@ Server::Server(const ServerConfig& config, const World& world)
       acceptor_(strand_),
       signals_(strand_, SIGINT, SIGTERM),
       drain_timer_(strand_),
-      accept_timer_(strand_) {
+      accept_timer_(strand_),
+      heartbeat_timer_(strand_) {
   context_.config = &config_;
   context_.world = &info_;
   context_.source = &scheduler_;
@@ -105,6 +106,7 @@ std::string Server::Run() {
     BeginShutdown();
   });
   Accept();
+  Beat();
   spdlog::info("serving '{}' with {} workers, {} I/O threads, cache {} MiB", info_.world_name,
                WorkerThreads(config_), config_.io_threads, config_.cache_mb);
   std::vector<std::thread> threads;
@@ -132,6 +134,26 @@ std::string Server::NotReady() const {
   if (draining_) return "draining";
   if (!listening_) return "starting";
   return "";
+}
+
+std::string Server::NotAlive() const {
+  const int64_t last = heartbeat_.load();
+  if (last == 0) return "";
+  const auto age =
+      std::chrono::steady_clock::now().time_since_epoch() - std::chrono::nanoseconds(last);
+  if (age <= kHeartbeatStale) return "";
+  return "the I/O threads missed their heartbeat for " +
+         std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(age).count()) + " ms";
+}
+
+void Server::Beat() {
+  heartbeat_ = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                   std::chrono::steady_clock::now().time_since_epoch())
+                   .count();
+  heartbeat_timer_.expires_after(kHeartbeat);
+  heartbeat_timer_.async_wait([this](const std::error_code& ec) {
+    if (!ec) Beat();
+  });
 }
 
 void Server::Accept() {

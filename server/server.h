@@ -55,11 +55,22 @@ class Server {
   // Empty once Listen succeeded and until the shutdown begins; otherwise why not
   // ("starting", "draining"): what /readyz answers. Any thread.
   std::string NotReady() const;
+  // Empty while the I/O threads run handlers (a heartbeat on the I/O context is at most
+  // kHeartbeatStale old, or Run has not started yet); otherwise why not: what /healthz
+  // answers, so that liveness fails for a wedged event loop, not only a dead process.
+  // Any thread.
+  std::string NotAlive() const;
+
+  // The heartbeat's period, and the age at which a missed one means "not alive": ten
+  // periods survive a loaded node's scheduling hiccups.
+  static constexpr std::chrono::milliseconds kHeartbeat{1000};
+  static constexpr std::chrono::milliseconds kHeartbeatStale{10000};
 
  private:
   void Accept();
   void BeginShutdown();
   void Drain(std::chrono::steady_clock::time_point deadline);
+  void Beat();
 
   const ServerConfig config_;
   const WorldField field_;
@@ -74,12 +85,15 @@ class Server {
   asio::signal_set signals_;
   asio::steady_timer drain_timer_;
   asio::steady_timer accept_timer_;  // retry after a failed accept (e.g. out of descriptors)
+  asio::steady_timer heartbeat_timer_;
   SessionContext context_;
   uint64_t next_session_ = 0;
   bool shutting_down_ = false;
   // For other threads (the HTTP listener): Listen succeeded; shutdown began.
   std::atomic<bool> listening_{false};
   std::atomic<bool> draining_{false};
+  // steady_clock nanoseconds of the last heartbeat; 0 before Run.
+  std::atomic<int64_t> heartbeat_{0};
 };
 
 }  // namespace cave
