@@ -17,22 +17,25 @@ RUN bash scripts/install-deps.sh \
     && cmake --build build/release --target cave-server cave-client -j "${JOBS}"
 
 FROM debian:12-slim AS runtime
-# Exactly what `ldd` lists for cave-server and cave-client (libfmt9 comes with spdlog).
+# Exactly what `ldd` lists for cave-server and cave-client (libfmt9 comes with spdlog),
+# and curl for the HTTP health check below.
 RUN apt-get update && apt-get install -y --no-install-recommends \
-      libprotobuf32 libspdlog1.10 libpng16-16 libxxhash0 \
+      libprotobuf32 libspdlog1.10 libpng16-16 libxxhash0 libcivetweb1 curl \
     && rm -rf /var/lib/apt/lists/*
-# cave-client goes along for `cave-client health`, the answer every probe asks for.
+# cave-client goes along for `cave-client health`, the protocol-level check.
 COPY --from=build /src/build/release/bin/cave-server /src/build/release/bin/cave-client /usr/local/bin/
 USER nobody
-EXPOSE 7777
+# 7777: the chunk protocol; 9100: HTTP (/metrics, /healthz, /readyz).
+EXPOSE 7777 9100
 # The server needs nothing on disk: the world is built in (or a spec file mounted and
 # named with --world), the cache lives in memory (its budget: --cache-mb).
 ENTRYPOINT ["/usr/local/bin/cave-server"]
 # In a container the server must listen on every interface, not the 127.0.0.1 default.
 # --threads: hardware_concurrency() reports the node's cores, not the container's CPU
 # limit, so say how many workers to run.
-CMD ["--host", "0.0.0.0", "--port", "7777", "--threads", "2", "--cache-mb", "256"]
+CMD ["--host", "0.0.0.0", "--port", "7777", "--threads", "2", "--cache-mb", "256", \
+     "--http-port", "9100", "--http-host", "0.0.0.0", "--log-format", "json"]
 # On SIGTERM the server stops accepting, drains (about 5 s at most) and exits 0.
 STOPSIGNAL SIGTERM
 HEALTHCHECK --interval=5s --timeout=3s --start-period=10s --retries=3 \
-  CMD ["/usr/local/bin/cave-client", "health", "--server", "127.0.0.1:7777"]
+  CMD ["curl", "-fsS", "-o", "/dev/null", "http://127.0.0.1:9100/readyz"]

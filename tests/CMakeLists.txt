@@ -36,6 +36,7 @@ if(CAVE_CLIENT_TESTS)
   target_compile_definitions(cave_client_tests PRIVATE
     CAVE_CLIENT_BIN="$<TARGET_FILE:cave-client>"
     CAVE_SERVER_BIN="$<TARGET_FILE:cave-server>"
+    CAVE_DOCKER_DIR="${PROJECT_SOURCE_DIR}/docker"
     CAVE_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
   add_dependencies(cave_client_tests cave-client cave-server)
   gtest_discover_tests(cave_client_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration)
@@ -43,3 +44,6 @@ endif()
 
 # The cluster on loopback: replicas behind HAProxy (scripts/cluster-local.sh).
 add_subdirectory(cluster)
+
+# docker/'s manifests, compose file, Prometheus and Grafana configuration.
+add_subdirectory(docker)

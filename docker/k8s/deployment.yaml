@@ -22,6 +22,12 @@ spec:
     metadata:
       labels:
         app.kubernetes.io/name: cave-server
+      # Prometheus's Kubernetes discovery (the usual relabelling on these annotations)
+      # scrapes every pod's HTTP listener.
+      annotations:
+        prometheus.io/scrape: "true"
+        prometheus.io/port: "9100"
+        prometheus.io/path: /metrics
     spec:
       # preStop (5 s) + the server's drain (drain_timeout_ms 3 s + close_timeout_ms 2 s)
       # is about 10 s; 30 s leaves room for a loaded node before the kubelet's SIGKILL.
@@ -57,9 +63,21 @@ spec:
             # The budget the memory request and limit below are sized from.
             - --cache-mb
             - "256"
+            # /metrics, /healthz, /readyz for the probes and Prometheus; the pod's
+            # address, not published by the Service.
+            - --http-port
+            - "9100"
+            - --http-host
+            - 0.0.0.0
+            # One JSON object per line for the cluster's log collector.
+            - --log-format
+            - json
           ports:
             - name: cave
               containerPort: 7777
+              protocol: TCP
+            - name: http
+              containerPort: 9100
               protocol: TCP
           resources:
             # Memory, from the cache budget: 256 MiB cache + 64 MiB base (the built
@@ -73,31 +91,31 @@ spec:
             limits:
               cpu: "2"
               memory: 768Mi
-          # Probes run `cave-client health` inside the container: connect, Hello,
-          # WorldInfo, Ping, Pong, within 2 s. It never asks for chunks, so a replica
-          # whose workers are saturated by players still answers (the Pong comes from the
-          # I/O threads).
+          # Probes ask the server's HTTP listener (server/http_listener.h). Neither route
+          # generates chunks, so a replica whose workers are saturated by players still
+          # answers. /readyz is 200 from the moment the server listens until SIGTERM, then
+          # 503 while it drains; /healthz is 503 only if the I/O threads stop turning.
           startupProbe:
-            exec:
-              command: ["/usr/local/bin/cave-client", "health", "--server", "127.0.0.1:7777",
-                        "--timeout-ms", "2000"]
+            httpGet:
+              path: /healthz
+              port: http
             # Building the world takes about a second; allow 60 s on a slow node.
             periodSeconds: 2
             timeoutSeconds: 3
             failureThreshold: 30
           readinessProbe:
-            exec:
-              command: ["/usr/local/bin/cave-client", "health", "--server", "127.0.0.1:7777",
-                        "--timeout-ms", "2000"]
+            httpGet:
+              path: /readyz
+              port: http
             # Out of the Service within about 10 s of failing; back in after one success.
             periodSeconds: 5
             timeoutSeconds: 3
             failureThreshold: 2
             successThreshold: 1
           livenessProbe:
-            exec:
-              command: ["/usr/local/bin/cave-client", "health", "--server", "127.0.0.1:7777",
-                        "--timeout-ms", "2000"]
+            httpGet:
+              path: /healthz
+              port: http
             # A restart throws the cache away: only after a minute of no answer.
             periodSeconds: 10
             timeoutSeconds: 3

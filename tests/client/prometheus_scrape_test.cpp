@@ -1,8 +1,9 @@
 // A real Prometheus (Debian's prometheus package, scripts/install-deps.sh) scrapes
 // cave-server's /metrics on loopback, and what its HTTP API answers equals the
 // server's own final `stats {...}` line: the chunks-generated counter and the
-// region-latency histogram's count and sum. Without prometheus installed the test
-// fails; it is not skipped. Every wait is bounded (the test takes about 10 s).
+// region-latency histogram's count and sum; and it accepts every query of the Grafana
+// dashboard. Without prometheus installed the test fails; it is not skipped. Every wait
+// is bounded (the test takes about 10 s).
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -82,15 +83,23 @@ class Prometheus {
     return false;
   }
 
-  // The value of the instant query `promql` (one series expected), or NaN with *error.
-  double Query(const std::string& promql, std::string* error) {
+  // The answer of the instant query `promql`, or null with *error if Prometheus did
+  // not answer "success" (a syntax error, say).
+  nlohmann::json Answer(const std::string& promql, std::string* error) {
     const HttpResponse r = HttpGet(port_, "/api/v1/query?query=" + UrlEncode(promql));
-    const nlohmann::json j = nlohmann::json::parse(r.body, nullptr, false);
+    nlohmann::json j = nlohmann::json::parse(r.body, nullptr, false);
     if (r.status != 200 || !j.is_object() || j.value("status", "") != "success") {
       *error =
           "query '" + promql + "': HTTP " + std::to_string(r.status) + " " + r.error + " " + r.body;
-      return std::nan("");
+      return nullptr;
     }
+    return j;
+  }
+
+  // The value of the instant query `promql` (one series expected), or NaN with *error.
+  double Query(const std::string& promql, std::string* error) {
+    const nlohmann::json j = Answer(promql, error);
+    if (j.is_null()) return std::nan("");
     const nlohmann::json& result = j["data"]["result"];
     if (!result.is_array() || result.size() != 1) {
       *error = "query '" + promql + "': expected one series, got " + result.dump();
@@ -143,6 +152,24 @@ TEST(PrometheusScrape, ApiAgreesWithTheServersFinalStats) {
   ASSERT_FALSE(std::isnan(p50)) << error;
   EXPECT_GT(p50, 0);
   EXPECT_LE(p50, 120);
+
+  // Every query of the Grafana dashboard (docker/grafana/dashboards) is valid PromQL
+  // for this Prometheus (Grafana's $__rate_interval becomes a literal range).
+  const nlohmann::json dashboard = nlohmann::json::parse(
+      ReadFile(std::string(CAVE_DOCKER_DIR) + "/grafana/dashboards/cave.json"), nullptr, false);
+  ASSERT_TRUE(dashboard.is_object());
+  int queries = 0;
+  for (const auto& panel : dashboard["panels"]) {
+    for (const auto& target : panel["targets"]) {
+      std::string expr = target["expr"];
+      for (size_t at; (at = expr.find("$__rate_interval")) != std::string::npos;) {
+        expr.replace(at, 16, "1m");
+      }
+      EXPECT_FALSE(prometheus.Answer(expr, &error).is_null()) << panel["title"] << ": " << error;
+      ++queries;
+    }
+  }
+  EXPECT_GE(queries, 20);
 
   const ServerProcess::Stopped stopped = server.Stop();
   ASSERT_EQ(stopped.exit_code, 0);
