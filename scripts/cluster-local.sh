@@ -4,16 +4,23 @@
 #
 #   scripts/cluster-local.sh [--replicas N] [--port P] [--world default|FILE]
 #                            [--cache-mb M] [--threads T] [--server-bin PATH]
-#                            [--client-bin PATH] [--workdir DIR]
+#                            [--client-bin PATH] [--workdir DIR] [--prometheus]
 #
 # Starts N (3) cave-server replicas on free 127.0.0.1 ports (--port 0, learning each
 # port from its `listening on` line), writes an HAProxy configuration derived from
 # docker/haproxy.cfg that balances 127.0.0.1:P (P = 0: a free port) across them, starts
 # Debian's haproxy in the foreground under this script, waits until `cave-client
 # health` answers through the balancer, and prints, one per line:
-#   replica I pid PID on 127.0.0.1:PORT     (for each replica, I = 1..N)
+#   replica I pid PID on 127.0.0.1:PORT     (for each replica, I = 1..N; with
+#                                            --prometheus followed by
+#                                            ` http 127.0.0.1:HTTP_PORT`)
 #   haproxy pid PID config FILE
+#   prometheus pid PID on 127.0.0.1:PORT    (only with --prometheus)
 #   balancer on 127.0.0.1:PORT              (last: the cluster is ready)
+# With --prometheus the replicas also run their HTTP listener (--http-port 0) and
+# Debian's prometheus scrapes every replica's /metrics each second (job "cave", a
+# data directory in the work directory) on a free 127.0.0.1 port; it stops with the
+# cluster.
 # Then it supervises: a replica that exits (killed by a test, say) is reported as
 #   replica I exited CODE                   (and `replica I stats {JSON}` if it drained)
 # and the others carry on. On SIGTERM or SIGINT (Ctrl-C in the foreground; a shell's
@@ -36,6 +43,7 @@ threads=1
 server_bin="$root/build/release/bin/cave-server"
 client_bin=""  # default: next to the server
 workdir=""
+prometheus=0
 
 usage() {
   sed -n '2,/^set -uo/{/^set -uo/d;s/^# \{0,1\}//;p}' "${BASH_SOURCE[0]}"
@@ -49,6 +57,7 @@ is_uint() { [[ "$1" =~ ^[0-9]+$ ]]; }
 while [ $# -gt 0 ]; do
   case "$1" in
     -h | --help) usage; exit 0 ;;
+    --prometheus) prometheus=1; shift ;;
     --replicas | --port | --world | --cache-mb | --threads | --server-bin | --client-bin | --workdir)
       [ $# -ge 2 ] || die_usage "$1 needs a value"
       case "$1" in
@@ -74,6 +83,8 @@ done
 { is_uint "$threads" && [ "$threads" -le 64 ]; } || die_usage "--threads must be 0..64"
 [ -x "$server_bin" ] || die_usage "no cave-server at $server_bin (build first, or --server-bin)"
 command -v haproxy >/dev/null || die_usage "haproxy is not installed (scripts/install-deps.sh)"
+[ "$prometheus" -eq 0 ] || command -v prometheus >/dev/null ||
+  die_usage "prometheus is not installed (scripts/install-deps.sh)"
 [ -n "$client_bin" ] || client_bin="$(dirname "$server_bin")/cave-client"
 # `cave-client health` is the readiness check through the balancer.
 [ -x "$client_bin" ] || die_usage "no cave-client at $client_bin (--client-bin)"
@@ -87,8 +98,9 @@ else
   mkdir -p "$workdir" || exit 1
 fi
 
-declare -a pids=() ports=()  # index 1..N; pids[i] empty once replica i is gone
+declare -a pids=() ports=() http_ports=()  # index 1..N; pids[i] empty once replica i is gone
 haproxy_pid=""
+prometheus_pid=""
 stopping=0
 trap 'stopping=1' INT TERM
 # However this script ends (even by a bug), leave no process behind.
@@ -143,6 +155,15 @@ stop_all() {
     wait "${pids[$i]}"
     report_replica "$i" "$?" || clean=1
   done
+  if [ -n "$prometheus_pid" ]; then
+    kill -TERM "$prometheus_pid" 2>/dev/null
+    if ! wait_exit "$prometheus_pid" 100; then
+      kill -KILL "$prometheus_pid" 2>/dev/null
+      wait_exit "$prometheus_pid" 50
+    fi
+    wait "$prometheus_pid" 2>/dev/null
+    prometheus_pid=""
+  fi
   if [ -n "$haproxy_pid" ]; then
     # Soft stop: no sessions are left once the replicas are gone, so it exits at once.
     kill -USR1 "$haproxy_pid" 2>/dev/null
@@ -162,7 +183,7 @@ stop_all() {
 # shellcheck disable=SC2317  # called from the EXIT trap
 kill_all() {
   local pid
-  for pid in "${pids[@]}" "$haproxy_pid"; do
+  for pid in "${pids[@]}" "$haproxy_pid" "$prometheus_pid"; do
     [ -n "$pid" ] && kill -KILL "$pid" 2>/dev/null
   done
 }
@@ -179,16 +200,22 @@ free_port() {
   python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'
 }
 
+http_flags=()
+[ "$prometheus" -eq 1 ] && http_flags=(--http-port 0)
 for i in $(seq 1 "$replicas"); do
   "$server_bin" --host 127.0.0.1 --port 0 --world "$world" --cache-mb "$cache_mb" \
-    --threads "$threads" >"$workdir/replica-$i.out" 2>"$workdir/replica-$i.log" &
+    --threads "$threads" "${http_flags[@]}" >"$workdir/replica-$i.out" 2>"$workdir/replica-$i.log" &
   pids[i]=$!
 done
 for i in $(seq 1 "$replicas"); do
-  # Building the world takes well under a second; 15 s is for a loaded machine.
-  line=""
+  # Building the world takes well under a second; 15 s is for a loaded machine. The
+  # `http on` line (with --prometheus) follows the `listening on` line.
+  line="" http_line=""
   for _ in $(seq 1 150); do
-    line="$(grep -m1 '^listening on 127\.0\.0\.1:' "$workdir/replica-$i.out")" && break
+    line="$(grep -m1 '^listening on 127\.0\.0\.1:' "$workdir/replica-$i.out")"
+    [ "$prometheus" -eq 1 ] && http_line="$(grep -m1 '^http on 127\.0\.0\.1:' "$workdir/replica-$i.out")"
+    [ -n "$line" ] && { [ "$prometheus" -eq 0 ] || [ -n "$http_line" ]; } && break
+    line=""
     exited "${pids[$i]}" && break
     [ "$stopping" -eq 0 ] || fail_start "interrupted while starting"
     sleep 0.1
@@ -196,6 +223,7 @@ for i in $(seq 1 "$replicas"); do
   [ -n "$line" ] || fail_start "replica $i did not start; its log:
 $(tail -n 20 "$workdir/replica-$i.log")"
   ports[i]="${line##*:}"
+  http_ports[i]="${http_line##*:}"
 done
 
 # The configuration: docker/haproxy.cfg with this bind address and these servers, and
@@ -247,10 +275,59 @@ done
 [ "$ready" -eq 1 ] || fail_start "the balancer did not answer; haproxy's log:
 $(tail -n 20 "$workdir/haproxy.log" 2>/dev/null)"
 
+# Prometheus scraping every replica's HTTP listener each second.
+start_prometheus() {
+  local targets="" i prom_port _
+  for i in $(seq 1 "$replicas"); do
+    targets+="'127.0.0.1:${http_ports[$i]}', "
+  done
+  cat >"$workdir/prometheus.yml" <<EOF_PROM
+global:
+  scrape_interval: 1s
+  scrape_timeout: 1s
+scrape_configs:
+  - job_name: cave
+    static_configs:
+      - targets: [${targets%, }]
+EOF_PROM
+  mkdir -p "$workdir/prometheus-data"
+  for _ in 1 2 3; do
+    prom_port="$(free_port)"
+    prometheus --config.file="$workdir/prometheus.yml" \
+      --storage.tsdb.path="$workdir/prometheus-data" \
+      --web.listen-address="127.0.0.1:$prom_port" >"$workdir/prometheus.log" 2>&1 &
+    prometheus_pid=$!
+    # Ready within about a second; 30 s is for a loaded machine.
+    for _ in $(seq 1 300); do
+      [ "$stopping" -eq 0 ] || fail_start "interrupted while starting"
+      if python3 -c 'import sys, urllib.request; urllib.request.urlopen(sys.argv[1], timeout=1)' \
+        "http://127.0.0.1:$prom_port/-/ready" 2>/dev/null; then
+        prometheus_port="$prom_port"
+        return 0
+      fi
+      exited "$prometheus_pid" && break
+      sleep 0.1
+    done
+    kill -KILL "$prometheus_pid" 2>/dev/null
+    wait "$prometheus_pid" 2>/dev/null
+    prometheus_pid=""
+  done
+  return 1
+}
+if [ "$prometheus" -eq 1 ]; then
+  start_prometheus || fail_start "prometheus did not start; its log:
+$(tail -n 20 "$workdir/prometheus.log" 2>/dev/null)"
+fi
+
 for i in $(seq 1 "$replicas"); do
-  echo "replica $i pid ${pids[$i]} on 127.0.0.1:${ports[$i]}"
+  if [ "$prometheus" -eq 1 ]; then
+    echo "replica $i pid ${pids[$i]} on 127.0.0.1:${ports[$i]} http 127.0.0.1:${http_ports[$i]}"
+  else
+    echo "replica $i pid ${pids[$i]} on 127.0.0.1:${ports[$i]}"
+  fi
 done
 echo "haproxy pid $haproxy_pid config $workdir/haproxy.cfg"
+[ -n "$prometheus_pid" ] && echo "prometheus pid $prometheus_pid on 127.0.0.1:$prometheus_port"
 echo "balancer on 127.0.0.1:$bal_port"
 
 failed=0

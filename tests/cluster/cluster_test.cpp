@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -23,6 +24,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/client/http_get.h"
 #include "tests/client/server_process.h"
 
 namespace cave::test {
@@ -68,16 +70,18 @@ class Cluster {
     if (haproxy_pid_ > 0 && Runs(haproxy_pid_, "haproxy")) ::kill(haproxy_pid_, SIGKILL);
   }
 
-  // Starts the script with `replicas` replicas and waits (bounded) for `balancer on`.
-  bool Start(int replicas, std::string* error) {
-    const std::vector<std::string> argv = {"/bin/bash",    CAVE_CLUSTER_SCRIPT,
-                                           "--replicas",   std::to_string(replicas),
-                                           "--port",       "0",
-                                           "--threads",    "1",
-                                           "--cache-mb",   "64",
-                                           "--server-bin", CAVE_SERVER_BIN,
-                                           "--client-bin", CAVE_CLIENT_BIN,
-                                           "--workdir",    TestFile("cluster")};
+  // Starts the script with `replicas` replicas (and `extra` flags) and waits (bounded)
+  // for `balancer on`.
+  bool Start(int replicas, std::string* error, const std::vector<std::string>& extra = {}) {
+    std::vector<std::string> argv = {"/bin/bash",    CAVE_CLUSTER_SCRIPT,
+                                     "--replicas",   std::to_string(replicas),
+                                     "--port",       "0",
+                                     "--threads",    "1",
+                                     "--cache-mb",   "64",
+                                     "--server-bin", CAVE_SERVER_BIN,
+                                     "--client-bin", CAVE_CLIENT_BIN,
+                                     "--workdir",    TestFile("cluster")};
+    argv.insert(argv.end(), extra.begin(), extra.end());
     stderr_path_ = TestFile("cluster.err");
     if (!script_.Start(argv, stderr_path_, error)) return false;
     running_ = true;
@@ -97,6 +101,9 @@ class Cluster {
         replicas_.push_back({static_cast<pid_t>(pid), static_cast<uint16_t>(port)});
       } else if (std::sscanf(line->c_str(), "haproxy pid %d", &pid) == 1) {
         haproxy_pid_ = pid;
+      } else if (std::sscanf(line->c_str(), "prometheus pid %d on 127.0.0.1:%d", &pid, &port) ==
+                 2) {
+        prometheus_port_ = static_cast<uint16_t>(port);
       } else if (std::sscanf(line->c_str(), "balancer on 127.0.0.1:%d", &port) == 1) {
         balancer_port_ = static_cast<uint16_t>(port);
         return replicas_.size() == static_cast<size_t>(replicas) && haproxy_pid_ > 0;
@@ -141,6 +148,8 @@ class Cluster {
   }
 
   std::string balancer() const { return "127.0.0.1:" + std::to_string(balancer_port_); }
+  // The port of the script's Prometheus (0 without --prometheus).
+  uint16_t prometheus_port() const { return prometheus_port_; }
   const std::vector<Replica>& replicas() const { return replicas_; }
   std::string Address(size_t i) const {
     return "127.0.0.1:" + std::to_string(replicas_.at(i).port);
@@ -163,6 +172,7 @@ class Cluster {
   std::vector<Replica> replicas_;
   pid_t haproxy_pid_ = -1;
   uint16_t balancer_port_ = 0;
+  uint16_t prometheus_port_ = 0;
 };
 
 // A box around spawn, spawn + (shift_x, 0, 0) ± (half_xz, 8, half_xz) m, as --box
@@ -445,6 +455,52 @@ TEST_F(ClusterTest, ReplayAndALoadRunWithAKilledReplicaThroughTheBalancer) {
   EXPECT_EQ(report.value("connections_held", -1), 12);
   EXPECT_GT(report.value("chunks", 0), 0);
   EXPECT_TRUE(cluster.Stop().has_value());
+}
+
+}  // namespace
+}  // namespace cave::test
+
+namespace cave::test {
+namespace {
+
+// The value of a one-series instant query on the Prometheus at `port`, NaN if there is
+// no such answer (yet).
+double PrometheusValue(uint16_t port, const std::string& promql) {
+  const HttpResponse r = HttpGet(port, "/api/v1/query?query=" + UrlEncode(promql));
+  const nlohmann::json j = nlohmann::json::parse(r.body, nullptr, false);
+  if (r.status != 200 || !j.is_object() || j["data"]["result"].size() != 1) return std::nan("");
+  return std::stod(j["data"]["result"][0]["value"][1].get<std::string>());
+}
+
+TEST_F(ClusterTest, LocalPrometheusScrapesEveryReplica) {
+  ASSERT_TRUE(OnPath("prometheus")) << "prometheus is not installed (scripts/install-deps.sh)";
+  Cluster cluster;
+  std::string error;
+  ASSERT_TRUE(cluster.Start(2, &error, {"--prometheus"})) << error << cluster.Transcript();
+  ASSERT_NE(cluster.prometheus_port(), 0) << cluster.Transcript();
+  const std::string stats = TestFile("fetch.json");
+  std::vector<std::string> fetch = {CAVE_CLIENT_BIN, "fetch", "--server", cluster.balancer()};
+  const std::vector<std::string> box = BoxAroundSpawn(0, 8);
+  fetch.insert(fetch.end(), box.begin(), box.end());
+  fetch.insert(fetch.end(), {"--stats", stats, "--quiet"});
+  const ProgramResult f = RunProgram(fetch, milliseconds(60000), TestFile("fetch.err"));
+  ASSERT_EQ(f.exit_code, 0) << f.err;
+  const double chunks =
+      nlohmann::json::parse(ReadFile(stats), nullptr, false).value("chunks", -1.0);
+  ASSERT_GT(chunks, 0);
+
+  // Both replicas up, and the chunks the fetch got are the ones the replicas counted.
+  double up = 0, sent = 0;
+  const auto deadline = Clock::now() + milliseconds(30000);
+  while (Clock::now() < deadline) {
+    up = PrometheusValue(cluster.prometheus_port(), "count(up{job=\"cave\"} == 1)");
+    sent = PrometheusValue(cluster.prometheus_port(), "sum(cave_chunks_sent_total{job=\"cave\"})");
+    if (up == 2 && sent == chunks) break;
+    std::this_thread::sleep_for(milliseconds(200));
+  }
+  EXPECT_EQ(up, 2) << cluster.Transcript();
+  EXPECT_EQ(sent, chunks);
+  EXPECT_EQ(cluster.Stop(), 0) << cluster.Transcript();
 }
 
 }  // namespace
