@@ -5,3 +5,5 @@ foreach(src ${CAVE_BENCH_SOURCES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE cave_common benchmark::benchmark benchmark::benchmark_main)
 endforeach()
+# The server's instrumentation lives in the server library.
+target_link_libraries(metrics_bench PRIVATE cave_server_lib)
