@@ -306,14 +306,16 @@ void RequestHandler::Finish(Requests::iterator it, bool cancelled) {
   r.cancelled->store(true, std::memory_order_release);
   const double seconds = SecondsSince(r.accepted);
   if (stats_ && !cancelled) stats_->region_latency.Observe(seconds);
-  LogEvent(spdlog::level::debug, "request_done",
-           {{"connection", connection_},
-            {"request", it->first},
-            {"cancelled", cancelled},
-            {"seconds", seconds},
-            {"chunks", r.keys.size()},
-            {"sent", r.sent},
-            {"skipped", r.skipped}});
+  if (spdlog::should_log(spdlog::level::debug)) {  // the fields cost allocations
+    LogEvent(spdlog::level::debug, "request_done",
+             {{"connection", connection_},
+              {"request", it->first},
+              {"cancelled", cancelled},
+              {"seconds", seconds},
+              {"chunks", r.keys.size()},
+              {"sent", r.sent},
+              {"skipped", r.skipped}});
+  }
   output_->Send(p::RegionComplete{it->first, static_cast<uint32_t>(r.keys.size()), r.sent,
                                   r.skipped, cancelled});
   requests_.erase(it);

@@ -144,6 +144,40 @@ TEST(MetricsHttp, ReadyzTurns503OnSigtermBeforeTheListenerCloses) {
   EXPECT_EQ(HttpGet(http, "/healthz", milliseconds(2000)).status, 0);
 }
 
+TEST(MetricsHttp, BadFramesAreCountedByReason) {
+  ServerProcess server;
+  std::string error;
+  ASSERT_TRUE(server.Start({"--threads", "1", "--http-port", "0"}, &error)) << error;
+  struct Case {
+    std::string bytes, reason;
+    bool shutdown;  // end the stream after the bytes
+  };
+  const Case cases[] = {
+      {std::string(1, '\0'), "zero_length", false},
+      {std::string(11, '\xff'), "bad_length", false},
+      {"\x80\x80\x40", "too_large", false},   // a 1 MiB frame announced; the cap is 64 KiB
+      {"\x02\xff\xff", "unparsable", false},  // field 31 of wire type 7 does not exist
+      {std::string("\x05") + "ab", "truncated", true},
+  };
+  for (const Case& c : cases) {
+    StreamClient client;
+    ASSERT_TRUE(ConnectAndHello(&client, server.port(), &error)) << error;
+    ASSERT_TRUE(client.SendBytes(c.bytes, kMessageTimeout, &error)) << error;
+    if (c.shutdown) client.ShutdownSend();
+    const StreamClient::Received r = client.Receive(kMessageTimeout);
+    EXPECT_TRUE(std::holds_alternative<p::Error>(r.message)) << c.reason << ": " << Describe(r);
+  }
+  const std::string scrape = HttpGet(server.http_port(), "/metrics").body;
+  for (const Case& c : cases) {
+    EXPECT_EQ(SampleValue(scrape, "cave_bad_frames_total{reason=\"" + c.reason + "\"}"), 1.0)
+        << c.reason;
+  }
+  EXPECT_EQ(SampleValue(scrape, "cave_errors_total{code=\"bad_frame\"}"), 3.0);
+  EXPECT_EQ(SampleValue(scrape, "cave_errors_total{code=\"frame_too_large\"}"), 1.0);
+  EXPECT_EQ(SampleValue(scrape, "cave_errors_total{code=\"bad_message\"}"), 1.0);
+  EXPECT_EQ(server.Stop().exit_code, 0);
+}
+
 TEST(MetricsHttp, JsonLogsAreOneObjectPerLineWithConnectionTotals) {
   ServerProcess server;
   std::string error;
