@@ -8,6 +8,7 @@
 
 #include "common/chunk/region.h"
 #include "common/protocol/region_chunks.h"
+#include "server/structured_log.h"
 
 namespace cave {
 namespace {
@@ -19,6 +20,10 @@ std::string Printable(const std::string& s) {
   std::string out;
   for (char c : s.substr(0, 64)) out.push_back(c >= 0x20 && c < 0x7f ? c : '?');
   return out;
+}
+
+double SecondsSince(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
 }  // namespace
@@ -40,6 +45,7 @@ RequestHandler::~RequestHandler() {
 
 void RequestHandler::OnMessage(const p::ClientMessage& message) {
   if (closed_) return;
+  if (stats_) stats_->CountMessage(message);
   if (const auto* hello = std::get_if<p::Hello>(&message)) {
     OnHello(*hello);
     return;
@@ -108,10 +114,12 @@ void RequestHandler::OnRegion(const p::RegionRequest& request) {
   r.keys = std::move(chunks.keys);
   for (const p::HeldChunk& h : request.held) r.held[h.key] = h.hash;
   r.cancelled = std::make_shared<std::atomic<bool>>(false);
+  r.accepted = std::chrono::steady_clock::now();
   spdlog::debug("connection {}: request {} for {} chunks ({} held)", connection_, id, r.keys.size(),
                 r.held.size());
   requests_.emplace(id, std::move(r));
   if (stats_) stats_->requests.fetch_add(1, std::memory_order_relaxed);
+  ++totals_.requests;
   Pump();
 }
 
@@ -182,11 +190,16 @@ void RequestHandler::Flush(Requests::iterator it) {
     if (held != r.held.end() && held->second == c.hash) {
       ++r.skipped;
       if (stats_) stats_->chunks_skipped.fetch_add(1, std::memory_order_relaxed);
+      ++totals_.chunks_skipped;
     } else {
       if (Congested()) break;
       output_->Send(p::ChunkData{it->first, key, c.hash, c.empty, c.bytes});
+      if (stats_ && r.sent == 0) {
+        stats_->first_chunk_latency.Observe(SecondsSince(r.accepted));
+      }
       ++r.sent;
-      if (stats_) stats_->chunks_sent.fetch_add(1, std::memory_order_relaxed);
+      ++totals_.chunks_sent;
+      if (stats_) stats_->CountChunkSent(WireEncoding::kRaw, c.bytes.size());
     }
     r.ready.erase(ready);
     ++r.finished;
@@ -216,6 +229,18 @@ void RequestHandler::Submit(uint32_t id, Request* r) {
 
 void RequestHandler::Finish(Requests::iterator it, bool cancelled) {
   const Request& r = it->second;
+  const double seconds = SecondsSince(r.accepted);
+  if (stats_ && !cancelled) stats_->region_latency.Observe(seconds);
+  if (spdlog::should_log(spdlog::level::debug)) {  // the fields cost allocations
+    LogEvent(spdlog::level::debug, "request_done",
+             {{"connection", connection_},
+              {"request", it->first},
+              {"cancelled", cancelled},
+              {"seconds", seconds},
+              {"chunks", r.keys.size()},
+              {"sent", r.sent},
+              {"skipped", r.skipped}});
+  }
   output_->Send(p::RegionComplete{it->first, static_cast<uint32_t>(r.keys.size()), r.sent,
                                   r.skipped, cancelled});
   Drop(it);
@@ -276,6 +301,7 @@ void RequestHandler::SendError(uint32_t request_id, p::ErrorCode code, const std
   spdlog::debug("connection {}: error {} ({}){}", connection_, p::ErrorCodeName(code), message,
                 fatal ? ", closing" : "");
   if (stats_) stats_->CountError(code);
+  ++totals_.errors;
   output_->Send(p::Error{request_id, code, message, fatal, p::ScopeOf(code, fatal)});
 }
 

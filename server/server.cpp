@@ -8,6 +8,7 @@
 
 #include "common/chunk/chunk_encoding.h"
 #include "common/chunk/chunk_generator.h"
+#include "server/metrics.h"
 
 namespace cave {
 namespace {
@@ -44,7 +45,12 @@ Server::Server(const ServerConfig& config, const World& world)
       cache_(config.cache_mb << 20,
              [this](const ChunkKey& key) {
                const GeneratedChunk g = GenerateChunk(field_, key);
-               return CachedChunk{g.hash, g.mesh.empty(), EncodeChunk(g.mesh, kGeneratorVersion)};
+               const auto start = std::chrono::steady_clock::now();
+               CachedChunk c{g.hash, g.mesh.empty(), EncodeChunk(g.mesh, kGeneratorVersion)};
+               const std::chrono::duration<double> encode =
+                   std::chrono::steady_clock::now() - start;
+               stats_.ObserveGeneration(g.stats, encode.count(), c.bytes.size());
+               return c;
              }),
       scheduler_(&cache_, static_cast<int>(WorkerThreads(config))),
       registry_(config.max_connections, &stats_),
@@ -52,7 +58,8 @@ Server::Server(const ServerConfig& config, const World& world)
       acceptor_(strand_),
       signals_(strand_, SIGINT, SIGTERM),
       drain_timer_(strand_),
-      accept_timer_(strand_) {
+      accept_timer_(strand_),
+      heartbeat_timer_(strand_) {
   context_.config = &config_;
   context_.world = &info_;
   context_.source = &scheduler_;
@@ -81,6 +88,9 @@ bool Server::Listen(std::string* error) {
     *error = "cannot listen on " + where + ": " + ec.message();
     return false;
   }
+  // Ready from here: the world is built, the cache and workers exist, and connections
+  // wait in the listen backlog until Run accepts them a moment later.
+  listening_ = true;
   return true;
 }
 
@@ -96,6 +106,7 @@ std::string Server::Run() {
     BeginShutdown();
   });
   Accept();
+  Beat();
   spdlog::info("serving '{}' with {} workers, {} I/O threads, cache {} MiB", info_.world_name,
                WorkerThreads(config_), config_.io_threads, config_.cache_mb);
   std::vector<std::thread> threads;
@@ -105,6 +116,44 @@ std::string Server::Run() {
   scheduler_.Stop();
   spdlog::info("stopped");
   return stats_.Json(cache_.counters());
+}
+
+std::string Server::MetricsText() const {
+  MetricsView view;
+  view.stats = &stats_;
+  view.world = &info_;
+  view.cache = cache_.counters();
+  view.open_connections = registry_.live();
+  view.jobs_queued = scheduler_.queued();
+  view.jobs_running = scheduler_.running();
+  view.draining = draining_;
+  return RenderMetrics(view);
+}
+
+std::string Server::NotReady() const {
+  if (draining_) return "draining";
+  if (!listening_) return "starting";
+  return "";
+}
+
+std::string Server::NotAlive() const {
+  const int64_t last = heartbeat_.load();
+  if (last == 0) return "";
+  const auto age =
+      std::chrono::steady_clock::now().time_since_epoch() - std::chrono::nanoseconds(last);
+  if (age <= kHeartbeatStale) return "";
+  return "the I/O threads missed their heartbeat for " +
+         std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(age).count()) + " ms";
+}
+
+void Server::Beat() {
+  heartbeat_ = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                   std::chrono::steady_clock::now().time_since_epoch())
+                   .count();
+  heartbeat_timer_.expires_after(kHeartbeat);
+  heartbeat_timer_.async_wait([this](const std::error_code& ec) {
+    if (!ec) Beat();
+  });
 }
 
 void Server::Accept() {
@@ -128,6 +177,9 @@ void Server::Accept() {
 void Server::BeginShutdown() {
   if (shutting_down_) return;
   shutting_down_ = true;
+  // First of all: /readyz answers 503 from now on, while the HTTP listener stays open
+  // until the drain is over, so that balancers and probes see the replica leave.
+  draining_ = true;
   std::error_code ignored;
   acceptor_.close(ignored);
   accept_timer_.cancel();

@@ -66,6 +66,7 @@ if(CAVE_CLIENT_TESTS)
   target_compile_definitions(cave_client_tests PRIVATE
     CAVE_CLIENT_BIN="$<TARGET_FILE:cave-client>"
     CAVE_SERVER_BIN="$<TARGET_FILE:cave-server>"
+    CAVE_DOCKER_DIR="${PROJECT_SOURCE_DIR}/docker"
     CAVE_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
     CAVE_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
   add_dependencies(cave_client_tests cave-client cave-server)
@@ -88,3 +89,6 @@ target_compile_definitions(cave_lifecycle_tests PRIVATE
   CAVE_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 add_dependencies(cave_lifecycle_tests cave-server cave-client)
 gtest_discover_tests(cave_lifecycle_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration)
+
+# docker/'s manifests, compose file, Prometheus and Grafana configuration.
+add_subdirectory(docker)

@@ -10,3 +10,5 @@ target_link_libraries(world_bench PRIVATE cave_proto)
 # The chunk phases run on the default world and on a spec file (cave_proto loads both).
 target_link_libraries(chunk_phase_bench PRIVATE cave_proto)
 target_compile_definitions(chunk_phase_bench PRIVATE CAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The server's instrumentation lives in the server library.
+target_link_libraries(metrics_bench PRIVATE cave_server_lib)
