@@ -16,6 +16,8 @@ target_link_libraries(cave_server_lib
   PRIVATE ${CIVETWEB_LIBRARY})
 target_include_directories(cave_server_lib PRIVATE ${CIVETWEB_INCLUDE_DIR})
 add_dependencies(cave_server_lib cave_layers)
+# cave_build_info{version} in /metrics.
+target_compile_definitions(cave_server_lib PRIVATE CAVE_VERSION="${PROJECT_VERSION}")
 
 add_executable(cave-server main.cpp)
 target_link_libraries(cave-server PRIVATE cave_server_lib)

@@ -81,15 +81,10 @@ void ServerStats::CountChunkSent(WireEncoding encoding, uint64_t bytes) {
 }
 
 void ServerStats::ObserveGeneration(const ChunkStats& s, double encode, uint64_t encoded_bytes) {
-  const double phases[] = {s.seconds_classify, s.seconds_cleanup, s.seconds_octree, s.seconds_mesh,
-                           s.seconds_smooth};
-  double timed = 0;
-  for (size_t i = 0; i < 5; ++i) {
-    generation[i]->Observe(phases[i]);
-    timed += phases[i];
-  }
-  generation[static_cast<size_t>(GenerationPhase::kOther)]->Observe(
-      std::max(0.0, s.seconds - timed));
+  // Wall seconds: what a client waits for. "other" is the canonical encoding and its hash.
+  const double phases[] = {s.wall.classify, s.wall.cleanup, s.wall.octree, s.wall.mesh,
+                           s.wall.smooth, s.wall.encode};
+  for (size_t i = 0; i < kGenerationPhases; ++i) generation[i]->Observe(phases[i]);
   encode_seconds.Observe(encode);
   if (s.triangles > 0) {
     bytes_per_triangle.Observe(static_cast<double>(encoded_bytes) /

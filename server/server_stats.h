@@ -43,7 +43,8 @@ enum class WireEncoding { kRaw };
 inline constexpr size_t kWireEncodings = 1;
 const char* WireEncodingName(WireEncoding encoding);  // "raw"
 
-// The timed phases of GenerateChunk (ChunkStats); kOther is the rest of its total.
+// The timed phases of GenerateChunk (ChunkStats::wall); kOther is its canonical encoding
+// and hash.
 enum class GenerationPhase { kClassify, kCleanup, kOctree, kMesh, kSmooth, kOther };
 inline constexpr size_t kGenerationPhases = 6;
 // "classify", "cleanup", "octree", "mesh", "smooth", "other".

@@ -43,6 +43,7 @@ file(GLOB_RECURSE CAVE_SERVER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 add_executable(cave_server_tests ${CAVE_SERVER_TESTS})
 target_link_libraries(cave_server_tests PRIVATE cave_server_lib GTest::gtest GTest::gtest_main)
 target_compile_definitions(cave_server_tests PRIVATE
+  CAVE_VERSION="${PROJECT_VERSION}"
   CAVE_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 gtest_discover_tests(cave_server_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 

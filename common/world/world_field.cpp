@@ -84,6 +84,7 @@ WorldField::WorldField(const World& world, size_t brick_cache_bytes)
     : world_(world),
       noise_(NoiseParams{world.spec().noise.kind, world.spec().seed, world.spec().noise.frequency,
                          world.spec().noise.octaves}),
+      noise_batch_(noise_),
       voxel_size_(world.spec().voxel_size),
       bias_exponent_(BiasExponent(world.spec().bias)),
       cache_(std::make_unique<BrickCache>(brick_cache_bytes)) {}
@@ -243,11 +244,10 @@ void WorldField::ClassifyBlock(const glm::ivec3& lo, int size, size_t cand_begin
 void WorldField::ResolvePending(BrickWork* work) const {
   const size_t n = work->t.size();
   work->stats->noise_samples += n;
-  // The batch noise call: one kernel over every undecided voxel of the brick.
+  // One SIMD kernel call over every undecided voxel of the brick: the same bits as
+  // noise_.Sample point by point (noise_batch.h), so the chunk bytes do not change.
   work->noise.resize(n);
-  for (size_t i = 0; i < n; ++i) {
-    work->noise[i] = noise_.Sample(glm::dvec3(work->px[i], work->py[i], work->pz[i]));
-  }
+  noise_batch_.Sample(work->px.data(), work->py.data(), work->pz.data(), n, work->noise.data());
   for (size_t i = 0; i < n; ++i) {
     bool stone = BiasWith(work->t[i], bias_exponent_) > work->noise[i];
     // Fig. 5.4: air by the original rule may still belong to a formation. Fields work

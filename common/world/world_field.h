@@ -36,6 +36,7 @@
 #include <glm/vec3.hpp>
 
 #include "common/noise/fractal_noise.h"
+#include "common/noise/noise_batch.h"
 #include "common/octree/voxel_grid.h"
 #include "common/world/brick_cache.h"
 #include "common/world/world.h"
@@ -91,6 +92,7 @@ class WorldField {
 
   const World& world_;
   FractalNoise noise_;
+  NoiseBatch noise_batch_;  // noise_ over arrays of points, bit for bit (noise_batch.h)
   double voxel_size_;
   double bias_exponent_;  // BiasExponent(spec.bias), computed once
   std::unique_ptr<BrickCache> cache_;

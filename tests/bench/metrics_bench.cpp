@@ -48,12 +48,12 @@ BENCHMARK(BM_HistogramObserve)->Threads(1)->Threads(2)->Threads(4);
 
 void BM_ObserveGeneration(benchmark::State& state) {
   ChunkStats c;
-  c.seconds_classify = 0.01;
-  c.seconds_cleanup = 0.004;
-  c.seconds_octree = 0.003;
-  c.seconds_mesh = 0.008;
-  c.seconds_smooth = 0.012;
-  c.seconds = 0.04;
+  c.wall.classify = 0.01;
+  c.wall.cleanup = 0.004;
+  c.wall.octree = 0.003;
+  c.wall.mesh = 0.008;
+  c.wall.smooth = 0.012;
+  c.wall.encode = 0.013;
   c.triangles = 2000;
   for (auto _ : state) Stats().ObserveGeneration(c, 0.0003, 30000);
 }

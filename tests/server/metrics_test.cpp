@@ -116,17 +116,18 @@ TEST_F(MetricsTest, ValuesComeFromTheStatisticsAndTheCache) {
 
 TEST_F(MetricsTest, GenerationPhasesAddUpToTheTotal) {
   ChunkStats c;
-  c.seconds_classify = 0.01;
-  c.seconds_cleanup = 0.002;
-  c.seconds_octree = 0.003;
-  c.seconds_mesh = 0.004;
-  c.seconds_smooth = 0.005;
-  c.seconds = 0.03;
+  c.wall.classify = 0.01;
+  c.wall.cleanup = 0.002;
+  c.wall.octree = 0.003;
+  c.wall.mesh = 0.004;
+  c.wall.smooth = 0.005;
+  c.wall.encode = 0.006;
   c.triangles = 100;
   stats_.ObserveGeneration(c, 0.0002, 2400);
   double sum = 0;
   for (const auto& h : stats_.generation) sum += h->Snapshot().sum;
-  EXPECT_NEAR(sum, 0.03, 1e-12);
+  EXPECT_NEAR(sum, c.wall.Total(), 1e-12);
+  // "other" is the canonical encoding and its hash.
   EXPECT_NEAR(stats_.generation[static_cast<size_t>(GenerationPhase::kOther)]->Snapshot().sum,
               0.006, 1e-12);
   EXPECT_EQ(stats_.bytes_per_triangle.Snapshot().sum, 24.0);
