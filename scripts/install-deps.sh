@@ -15,6 +15,7 @@ packages=(
   libbenchmark-dev
   libpng-dev
   libxxhash-dev
+  libmeshoptimizer-dev libzstd-dev  # the compressed chunk encoding (common/chunk/chunk_codec.h)
   nlohmann-json3-dev
   python3
   haproxy  # the balancer of scripts/cluster-local.sh and the cluster tests

@@ -33,6 +33,43 @@ Mesh ChunkMesh::ToMesh(double voxel_size) const {
   return m;
 }
 
+void CanonicalizeOrder(ChunkMesh* m) {
+  const size_t n = m->positions.size();
+  std::vector<uint32_t> remap(n, UINT32_MAX);
+  std::vector<uint32_t> order;  // old index of each new vertex
+  order.reserve(n);
+  auto number = [&](uint32_t v) {
+    if (remap[v] == UINT32_MAX) {
+      remap[v] = static_cast<uint32_t>(order.size());
+      order.push_back(v);
+    }
+    return remap[v];
+  };
+  for (Triangle& t : m->triangles) {
+    // Start at the corner numbered lowest so far (any new number is higher than every
+    // old one), or at corner 0 if all three are new; new corners are then numbered in
+    // winding order from there, so the triangle comes out smallest-first, and a mesh
+    // already in canonical order maps to itself.
+    int start = 0;
+    for (int c = 1; c < 3; ++c) {
+      if (remap[t[c]] != UINT32_MAX &&
+          (remap[t[start]] == UINT32_MAX || remap[t[c]] < remap[t[start]]))
+        start = c;
+    }
+    const Triangle old = t;
+    for (int c = 0; c < 3; ++c) t[c] = number(old[(start + c) % 3]);
+  }
+  for (uint32_t v = 0; v < n; ++v) number(v);  // unused vertices, in their order
+  auto permute = [&](auto* values) {
+    const auto old = *values;
+    for (size_t i = 0; i < n; ++i) (*values)[i] = old[order[i]];
+  };
+  permute(&m->positions);
+  permute(&m->normals);
+  permute(&m->copies);
+  permute(&m->border);
+}
+
 uint32_t EncodeOctahedral(const glm::dvec3& n) {
   const double l1 = std::abs(n.x) + std::abs(n.y) + std::abs(n.z);
   if (!(l1 > 0.0)) return 0;

@@ -45,6 +45,16 @@ struct ChunkMesh {
   Mesh ToMesh(double voxel_size) const;
 };
 
+// Puts `mesh` in canonical order: vertices renumbered by first use (triangles in order,
+// corners in order; vertices no triangle uses keep their order after the used ones), then
+// each triangle rotated so that its smallest index comes first (winding kept). The
+// triangle order is not changed. meshoptimizer's index codec keeps triangle order and
+// winding but may rotate a triangle's corners, so a decoder restores this rotation and
+// reproduces the canonical bytes exactly (chunk_codec.h); first-use numbering keeps the
+// index codec's "next vertex" case common and the vertex codec's deltas between
+// neighbours small. Idempotent.
+void CanonicalizeOrder(ChunkMesh* mesh);
+
 uint32_t EncodeOctahedral(const glm::dvec3& unit);
 glm::dvec3 DecodeOctahedral(uint32_t packed);
 
