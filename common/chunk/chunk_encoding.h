@@ -9,8 +9,9 @@
 //   V x u8                      border masks
 //   T x (u32, u32, u32)         indices
 // The hash is XXH3-64 of these bytes: equal chunks have equal hashes on every machine,
-// and a changed world or generator changes them. Vertices are in canonical (lattice
-// key) order and triangles in face order, so the encoding is a function of the chunk.
+// and a changed world or generator changes them. Triangles are in face order and the
+// mesh in canonical order (chunk_mesh.h CanonicalizeOrder: vertices by first use, each
+// triangle smallest index first), so the encoding is a function of the chunk.
 //
 // Thread safety: pure.
 #pragma once

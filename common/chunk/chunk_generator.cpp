@@ -180,7 +180,8 @@ GeneratedChunk GenerateChunk(const WorldField& field, const ChunkKey& key) {
   const std::vector<glm::dvec3> normals = ComputeVertexNormals(mesh);
   st.seconds_smooth = SecondsSince(t0);
 
-  // 7. The chunk's own triangles, vertices renumbered in canonical order.
+  // 7. The chunk's own triangles, vertices renumbered in lattice order (CanonicalizeOrder
+  // then gives the canonical order).
   std::vector<uint32_t> remap(mesh.positions.size(), UINT32_MAX);
   std::vector<uint32_t> used;
   for (size_t t = 0; t < mesh.triangles.size(); ++t) {
@@ -216,6 +217,7 @@ GeneratedChunk GenerateChunk(const WorldField& field, const ChunkKey& key) {
     out.mesh.triangles.push_back({remap[tri[0]], remap[tri[1]], remap[tri[2]]});
   }
   st.triangles = out.mesh.triangles.size();
+  CanonicalizeOrder(&out.mesh);
   out.hash = ChunkHash(out.mesh, kGeneratorVersion);
   st.seconds = SecondsSince(start);
   return out;

@@ -25,7 +25,11 @@ namespace cave {
 //   1: first chunked pipeline.
 //   2: T-junction points found by a query over the edge's line, not by midpoint search
 //      (boundary_mesh.h); alternating unit pieces of long edges split.
-inline constexpr uint32_t kGeneratorVersion = 2;
+//   3: chunk meshes in canonical order (chunk_mesh.h CanonicalizeOrder): vertices
+//      numbered by first use, triangles smallest index first, so that the compressed
+//      wire encoding (chunk_codec.h) decodes to the canonical bytes exactly. Same
+//      surfaces, renumbered.
+inline constexpr uint32_t kGeneratorVersion = 3;
 
 // A chamber or passage of the cave system. `core` in [0, 1) widens the part of the
 // primitive that is certainly air: the normalised distance the distribution function
