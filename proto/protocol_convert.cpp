@@ -24,6 +24,45 @@ void ToPb(const ChunkKey& k, pb::ChunkKey* out) {
   out->set_z(k.z);
 }
 
+// At most this many encodings of a Hello or WorldInfo are read: a real list names a
+// few, and the cap bounds what a hostile one costs.
+constexpr int kMaxEncodings = 16;
+
+template <typename Repeated>
+std::vector<MeshEncoding> EncodingsOf(const Repeated& values) {
+  std::vector<MeshEncoding> out;
+  for (int i = 0; i < values.size() && i < kMaxEncodings; ++i) {
+    out.push_back(static_cast<MeshEncoding>(values.Get(i)));
+  }
+  return out;
+}
+
+pb::MeshEncoding ToPb(MeshEncoding e) {
+  return static_cast<pb::MeshEncoding>(e);
+}
+
+void FillChunk(const p::ChunkData& c, pb::Chunk* out) {
+  out->set_request_id(c.request_id);
+  ToPb(c.key, out->mutable_key());
+  out->set_hash(c.hash);
+  out->set_empty(c.empty);
+  out->set_encoding(ToPb(c.encoding));
+}
+
+void AppendVarint(uint64_t v, std::string* out) {
+  while (v >= 0x80) {
+    out->push_back(static_cast<char>((v & 0x7f) | 0x80));
+    v >>= 7;
+  }
+  out->push_back(static_cast<char>(v));
+}
+
+size_t VarintSize(uint64_t v) {
+  size_t n = 1;
+  for (; v >= 0x80; v >>= 7) ++n;
+  return n;
+}
+
 }  // namespace
 
 std::optional<p::ClientMessage> ParseClientMessage(std::string_view payload, std::string* error) {
@@ -34,7 +73,8 @@ std::optional<p::ClientMessage> ParseClientMessage(std::string_view payload, std
   }
   switch (m.kind_case()) {
     case pb::ClientMessage::kHello:
-      return p::Hello{m.hello().protocol_version(), m.hello().client_name()};
+      return p::Hello{m.hello().protocol_version(), m.hello().client_name(),
+                      EncodingsOf(m.hello().encodings())};
     case pb::ClientMessage::kRegion: {
       const pb::RegionRequest& r = m.region();
       p::RegionRequest out;
@@ -74,6 +114,7 @@ std::string SerializeClientMessage(const p::ClientMessage& message) {
     void operator()(const p::Hello& h) const {
       m->mutable_hello()->set_protocol_version(h.protocol_version);
       m->mutable_hello()->set_client_name(h.client_name);
+      for (MeshEncoding e : h.encodings) m->mutable_hello()->add_encodings(ToPb(e));
     }
     void operator()(const p::RegionRequest& r) const {
       pb::RegionRequest* out = m->mutable_region();
@@ -125,15 +166,17 @@ std::optional<p::ServerMessage> ParseServerMessage(std::string_view payload, std
                     l.max_send_queue_bytes(),   l.handshake_timeout_ms(),
                     l.idle_timeout_ms()};
       out.world_name = w.world_name();
+      out.encodings = EncodingsOf(w.encodings());
       return out;
     }
     case pb::ServerMessage::kChunk: {
       const pb::Chunk& c = m.chunk();
-      if (c.encoding() != pb::MESH_ENCODING_CANONICAL) {
+      const auto encoding = static_cast<MeshEncoding>(c.encoding());
+      if (!IsKnownMeshEncoding(encoding)) {
         *error = "Chunk with an unknown mesh encoding";
         return std::nullopt;
       }
-      return p::ChunkData{c.request_id(), FromPb(c.key()), c.hash(), c.empty(), c.mesh()};
+      return p::ChunkData{c.request_id(), FromPb(c.key()), c.hash(), c.empty(), c.mesh(), encoding};
     }
     case pb::ServerMessage::kComplete: {
       const pb::RegionComplete& c = m.complete();
@@ -178,15 +221,12 @@ std::string SerializeServerMessage(const p::ServerMessage& message) {
       l->set_handshake_timeout_ms(w.limits.handshake_timeout_ms);
       l->set_idle_timeout_ms(w.limits.idle_timeout_ms);
       out->set_world_name(w.world_name);
+      for (MeshEncoding e : w.encodings) out->add_encodings(ToPb(e));
     }
     void operator()(const p::ChunkData& c) const {
       pb::Chunk* out = m->mutable_chunk();
-      out->set_request_id(c.request_id);
-      ToPb(c.key, out->mutable_key());
-      out->set_hash(c.hash);
-      out->set_empty(c.empty);
-      out->set_encoding(pb::MESH_ENCODING_CANONICAL);
-      out->set_mesh(c.mesh);
+      FillChunk(c, out);
+      out->set_mesh(c.mesh.str());
     }
     void operator()(const p::RegionComplete& c) const {
       pb::RegionComplete* out = m->mutable_complete();
@@ -208,6 +248,28 @@ std::string SerializeServerMessage(const p::ServerMessage& message) {
   };
   std::visit(Visitor{&m}, message);
   return m.SerializeAsString();
+}
+
+std::string SerializeChunkFrameHead(const p::ChunkData& chunk) {
+  // Chunk's fields in field-number order, the mesh (field 6) last, as protobuf writes
+  // them: the head ends with the mesh field's tag and length.
+  pb::Chunk fields;
+  FillChunk(chunk, &fields);
+  std::string chunk_head = fields.SerializeAsString();
+  const size_t mesh = chunk.mesh.size();
+  if (mesh > 0) {
+    chunk_head.push_back(static_cast<char>((6 << 3) | 2));  // field 6, length-delimited
+    AppendVarint(mesh, &chunk_head);
+  }
+  const size_t chunk_size = chunk_head.size() + mesh;
+  const size_t message_size = 1 + VarintSize(chunk_size) + chunk_size;  // ServerMessage.chunk
+  std::string head;
+  head.reserve(16 + chunk_head.size());
+  AppendVarint(message_size, &head);
+  head.push_back(static_cast<char>((2 << 3) | 2));  // ServerMessage field 2, length-delimited
+  AppendVarint(chunk_size, &head);
+  head += chunk_head;
+  return head;
 }
 
 }  // namespace cave

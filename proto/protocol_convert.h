@@ -24,4 +24,10 @@ std::optional<protocol::ServerMessage> ParseServerMessage(std::string_view paylo
                                                           std::string* error);
 std::string SerializeServerMessage(const protocol::ServerMessage& message);
 
+// The frame of a Chunk message (frame_codec.h's length prefix, then the ServerMessage)
+// up to its mesh bytes: head + chunk.mesh is exactly the frame AppendFrame(
+// SerializeServerMessage(chunk)) builds, so a writer can send the cached mesh as a
+// second buffer instead of copying it into the frame.
+std::string SerializeChunkFrameHead(const protocol::ChunkData& chunk);
+
 }  // namespace cave

@@ -8,7 +8,7 @@ namespace cave {
 ChunkCache::ChunkCache(uint64_t budget_bytes, Generator generator)
     : budget_(budget_bytes), generator_(std::move(generator)) {}
 
-void ChunkCache::Get(const ChunkKey& key, Done done) {
+void ChunkCache::Get(const CacheKey& key, Done done) {
   {
     std::unique_lock lock(mutex_);
     if (auto it = entries_.find(key); it != entries_.end()) {
@@ -40,7 +40,7 @@ void ChunkCache::Get(const ChunkKey& key, Done done) {
   for (Done& d : joiners) d(chunk);
 }
 
-void ChunkCache::InsertLocked(const ChunkKey& key, std::shared_ptr<const CachedChunk> chunk) {
+void ChunkCache::InsertLocked(const CacheKey& key, std::shared_ptr<const CachedChunk> chunk) {
   const uint64_t cost = chunk->bytes.size() + kEntryOverhead;
   if (cost > budget_) return;
   assert(entries_.count(key) == 0);  // only the one generating thread inserts a key
@@ -56,6 +56,15 @@ void ChunkCache::InsertLocked(const ChunkKey& key, std::shared_ptr<const CachedC
     entries_.erase(victim);
     lru_.pop_back();
   }
+}
+
+std::shared_ptr<const CachedChunk> ChunkCache::Peek(const CacheKey& key) {
+  std::lock_guard lock(mutex_);
+  auto it = entries_.find(key);
+  if (it == entries_.end()) return nullptr;
+  lru_.splice(lru_.begin(), lru_, it->second.lru);
+  ++counters_.hits;
+  return it->second.chunk;
 }
 
 CacheCounters ChunkCache::counters() const {

@@ -1,7 +1,8 @@
-// The shared cache of encoded chunks: least recently used entries are evicted to keep
-// the bytes under a budget, and generation is single-flight: while one thread
-// generates a chunk, every other Get of that key joins it instead of generating again
-// (issue 5: two clients asking for one chunk cause one generation).
+// The shared cache of chunks' wire bytes, one entry per chunk and mesh encoding
+// (common/chunk/chunk_codec.h): least recently used entries are evicted to keep the
+// bytes under a budget, and generation is single-flight: while one thread makes an
+// entry, every other Get of that key and encoding joins it instead of making it again
+// (two clients asking for one chunk cause one generation).
 //
 // Chunks are immutable and handed out as shared_ptr<const CachedChunk>: eviction never
 // invalidates a chunk that a session is still sending.
@@ -19,14 +20,24 @@
 #include <string>
 #include <vector>
 
+#include "common/chunk/chunk_codec.h"
 #include "common/chunk/chunk_key.h"
 
 namespace cave {
 
 struct CachedChunk {
-  uint64_t hash = 0;   // HashBytes(bytes)
-  bool empty = false;  // no triangles
-  std::string bytes;   // the canonical encoding (common/chunk/chunk_encoding.h)
+  uint64_t hash = 0;       // HashBytes of the canonical encoding
+  bool empty = false;      // no triangles
+  uint64_t triangles = 0;  // for bytes-per-triangle statistics
+  MeshEncoding encoding = MeshEncoding::kRaw;
+  std::string bytes;  // the chunk in `encoding`, sent as they are
+};
+
+// What one Get asks for.
+struct CacheKey {
+  ChunkKey chunk;
+  MeshEncoding encoding = MeshEncoding::kRaw;
+  friend auto operator<=>(const CacheKey&, const CacheKey&) = default;
 };
 
 struct CacheCounters {
@@ -40,9 +51,10 @@ struct CacheCounters {
 
 class ChunkCache {
  public:
-  // Must be pure and thread-safe (GenerateChunk + EncodeChunk is); runs on the thread
-  // that called Get.
-  using Generator = std::function<CachedChunk(const ChunkKey&)>;
+  // Makes the entry of a key: pure and thread-safe (GenerateChunk + EncodeMesh is), with
+  // its result's encoding the key's; runs on the thread that called Get, without the
+  // cache's lock (so it may Peek).
+  using Generator = std::function<CachedChunk(const CacheKey&)>;
   using Done = std::function<void(std::shared_ptr<const CachedChunk>)>;
 
   // What one entry costs beyond its bytes: the map and list nodes and the shared_ptr's
@@ -56,23 +68,28 @@ class ChunkCache {
   // or after the generation another thread is running (a join; `done` then runs on that
   // thread), or by generating it on this thread (then the joiners' callbacks run here
   // too, after `done`). A chunk larger than the whole budget is delivered but not kept.
-  void Get(const ChunkKey& key, Done done);
+  void Get(const CacheKey& key, Done done);
+
+  // The entry of `key` if it is cached now (counted as a hit), else null; never waits
+  // or generates. Lets a generator make one encoding from another instead of
+  // generating the chunk again.
+  std::shared_ptr<const CachedChunk> Peek(const CacheKey& key);
 
   CacheCounters counters() const;
 
  private:
   struct Entry {
     std::shared_ptr<const CachedChunk> chunk;
-    std::list<ChunkKey>::iterator lru;  // position in lru_
+    std::list<CacheKey>::iterator lru;  // position in lru_
   };
-  void InsertLocked(const ChunkKey& key, std::shared_ptr<const CachedChunk> chunk);
+  void InsertLocked(const CacheKey& key, std::shared_ptr<const CachedChunk> chunk);
 
   const uint64_t budget_;
   const Generator generator_;
   mutable std::mutex mutex_;
-  std::map<ChunkKey, Entry> entries_;
-  std::list<ChunkKey> lru_;                          // most recently used first
-  std::map<ChunkKey, std::vector<Done>> in_flight_;  // generating now: the joiners
+  std::map<CacheKey, Entry> entries_;
+  std::list<CacheKey> lru_;                          // most recently used first
+  std::map<CacheKey, std::vector<Done>> in_flight_;  // generating now: the joiners
   CacheCounters counters_;
 };
 

@@ -27,6 +27,7 @@ struct ChunkJob {
   // Called exactly once, on any thread: with the chunk, or with nullptr if the job was
   // skipped because `cancelled` was set before it started (or the source stopped).
   ChunkCache::Done done;
+  MeshEncoding encoding = MeshEncoding::kRaw;  // the wire bytes wanted
 };
 
 class ChunkSource {

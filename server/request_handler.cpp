@@ -1,5 +1,6 @@
 #include "server/request_handler.h"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <utility>
@@ -76,7 +77,14 @@ void RequestHandler::OnHello(const p::Hello& hello) {
     return;
   }
   handshaken_ = true;
-  spdlog::debug("connection {}: hello from '{}'", connection_, Printable(hello.client_name));
+  for (MeshEncoding e : hello.encodings) {
+    if (std::find(world_.encodings.begin(), world_.encodings.end(), e) != world_.encodings.end()) {
+      encoding_ = e;
+      break;
+    }
+  }
+  spdlog::debug("connection {}: hello from '{}', chunks in {}", connection_,
+                Printable(hello.client_name), MeshEncodingName(encoding_));
   output_->Send(world_);
 }
 
@@ -256,9 +264,11 @@ void RequestHandler::Flush(Requests::iterator it) {
       if (stats_) stats_->chunks_skipped.fetch_add(1, std::memory_order_relaxed);
     } else {
       if (Congested()) break;
-      output_->Send(p::ChunkData{it->first, key, c.hash, c.empty, c.bytes});
+      // The message shares the cached bytes (an aliasing pointer keeps the entry alive).
+      p::SharedBytes mesh(std::shared_ptr<const std::string>(ready->second, &c.bytes));
+      output_->Send(p::ChunkData{it->first, key, c.hash, c.empty, std::move(mesh), c.encoding});
       ++r.sent;
-      if (stats_) stats_->chunks_sent.fetch_add(1, std::memory_order_relaxed);
+      if (stats_) stats_->CountChunk(c.encoding, c.bytes.size(), c.triangles);
     }
     r.ready.erase(ready);
     ++r.finished;
@@ -273,6 +283,7 @@ void RequestHandler::Submit(uint32_t id, Request* r) {
   next_turn_ = id + 1;
   ChunkJob job;
   job.key = r->keys[index];
+  job.encoding = encoding_;
   job.priority = SquaredDistanceToChunkCentre(job.key, r->focus, world_.voxel_size,
                                               static_cast<int>(world_.chunk_size));
   job.connection = connection_;

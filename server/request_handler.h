@@ -6,7 +6,8 @@
 // Rules (protocol.proto is the reference; codes are protocol::ErrorCode):
 //  - Hello first: anything else before it is NOT_HANDSHAKEN (fatal); a protocol version
 //    other than 1 is PROTOCOL_VERSION (fatal); a second Hello is ALREADY_HANDSHAKEN.
-//    The answer to Hello is WorldInfo.
+//    The answer to Hello is WorldInfo. The connection's chunks go out in the first
+//    encoding of the Hello's list that WorldInfo offers, else raw.
 //  - RegionRequest: the id must be > 0 and not open (DUPLICATE_REQUEST); at most
 //    max_requests_in_flight open (TOO_MANY_REQUESTS); coordinates finite, the region and
 //    focus inside the world bounds grown by one chunk, box min <= max per axis, sphere
@@ -154,6 +155,7 @@ class RequestHandler {
   ServerStats* stats_;
 
   bool handshaken_ = false;
+  MeshEncoding encoding_ = MeshEncoding::kRaw;  // chosen at Hello
   bool draining_ = false;
   bool closed_ = false;
   Requests requests_;

@@ -92,7 +92,7 @@ void Scheduler::Work() {
       }
     }
     for (ChunkJob& j : skipped) j.done(nullptr);
-    if (have) cache_->Get(job.key, std::move(job.done));
+    if (have) cache_->Get({job.key, job.encoding}, std::move(job.done));
   }
 }
 

@@ -1,12 +1,14 @@
 #include "server/server.h"
 
+#include <cassert>
+#include <optional>
 #include <thread>
 #include <vector>
 
 #include <spdlog/spdlog.h>
 #include <asio/strand.hpp>
 
-#include "common/chunk/chunk_encoding.h"
+#include "common/chunk/chunk_codec.h"
 #include "common/chunk/chunk_generator.h"
 
 namespace cave {
@@ -34,18 +36,44 @@ protocol::WorldInfo WorldInfoOf(const World& world, const ServerConfig& config) 
   info.spawn = world.spawn();
   info.limits = LimitsOf(config);
   info.world_name = spec.name;
+  info.encodings = {MeshEncoding::kMeshopt, MeshEncoding::kRaw};
   return info;
+}
+
+CachedChunk Server::MakeEntry(const CacheKey& key) {
+  // The chunk in another encoding is cheaper to convert than to generate again.
+  std::optional<std::string> canonical;
+  CachedChunk out;
+  out.encoding = key.encoding;
+  for (MeshEncoding other : info_.encodings) {
+    if (other == key.encoding) continue;
+    if (auto c = cache_.Peek({key.chunk, other})) {
+      std::string error;
+      canonical = DecodeMesh(c->bytes, c->encoding, &error);
+      assert(canonical);  // our own bytes
+      out.hash = c->hash;
+      out.empty = c->empty;
+      out.triangles = c->triangles;
+      break;
+    }
+  }
+  if (!canonical) {
+    GeneratedChunk g = GenerateChunk(field_, key.chunk);
+    out.hash = g.hash;
+    out.empty = g.mesh.empty();
+    out.triangles = g.mesh.triangles.size();
+    canonical = std::move(g.bytes);
+  }
+  out.bytes = key.encoding == MeshEncoding::kRaw ? std::move(*canonical)
+                                                 : EncodeMesh(*canonical, key.encoding);
+  return out;
 }
 
 Server::Server(const ServerConfig& config, const World& world)
     : config_(config),
       field_(world),
       info_(WorldInfoOf(world, config)),
-      cache_(config.cache_mb << 20,
-             [this](const ChunkKey& key) {
-               const GeneratedChunk g = GenerateChunk(field_, key);
-               return CachedChunk{g.hash, g.mesh.empty(), EncodeChunk(g.mesh, kGeneratorVersion)};
-             }),
+      cache_(config.cache_mb << 20, [this](const CacheKey& key) { return MakeEntry(key); }),
       scheduler_(&cache_, static_cast<int>(WorkerThreads(config))),
       registry_(config.max_connections, &stats_),
       strand_(asio::make_strand(io_)),

@@ -53,6 +53,10 @@ class Server {
   void Accept();
   void BeginShutdown();
   void Drain(std::chrono::steady_clock::time_point deadline);
+  // The cache's generator (a worker thread): the chunk's wire bytes in key.encoding,
+  // decoded from another cached encoding if there is one, else generated; compression
+  // runs here, never on an I/O thread.
+  CachedChunk MakeEntry(const CacheKey& key);
 
   const ServerConfig config_;
   const WorldField field_;

@@ -11,6 +11,15 @@ void ServerStats::CountError(protocol::ErrorCode code) {
   if (i < errors.size()) errors[i].fetch_add(1, std::memory_order_relaxed);
 }
 
+void ServerStats::CountChunk(MeshEncoding encoding, uint64_t bytes, uint64_t tris) {
+  chunks_sent.fetch_add(1, std::memory_order_relaxed);
+  const size_t i = static_cast<size_t>(encoding);
+  if (i >= mesh_bytes.size()) return;
+  chunks_by_encoding[i].fetch_add(1, std::memory_order_relaxed);
+  mesh_bytes[i].fetch_add(bytes, std::memory_order_relaxed);
+  triangles[i].fetch_add(tris, std::memory_order_relaxed);
+}
+
 std::string ServerStats::Json(const CacheCounters& cache) const {
   nlohmann::ordered_json j;
   j["connections_accepted"] = connections_accepted.load();
@@ -30,6 +39,19 @@ std::string ServerStats::Json(const CacheCounters& cache) const {
     if (n > 0) e[protocol::ErrorCodeName(static_cast<protocol::ErrorCode>(i))] = n;
   }
   j["errors"] = e;
+  nlohmann::ordered_json wire = nlohmann::ordered_json::object();
+  for (size_t i = 0; i < mesh_bytes.size(); ++i) {
+    const uint64_t chunks = chunks_by_encoding[i].load(), bytes = mesh_bytes[i].load(),
+                   tris = triangles[i].load();
+    if (chunks == 0) continue;
+    wire[MeshEncodingName(static_cast<MeshEncoding>(i))] = {
+        {"chunks", chunks},
+        {"mesh_bytes", bytes},
+        {"triangles", tris},
+        {"bytes_per_triangle",
+         tris > 0 ? static_cast<double>(bytes) / static_cast<double>(tris) : 0.0}};
+  }
+  j["wire"] = wire;
   return j.dump();
 }
 

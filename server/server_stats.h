@@ -26,11 +26,17 @@ struct ServerStats {
   // Errors sent, by ErrorCode value (every code protocol.proto defines fits).
   std::array<std::atomic<uint64_t>, 16> errors{};
 
+  // Chunks sent, their mesh bytes and triangles, by MeshEncoding value.
+  std::array<std::atomic<uint64_t>, 3> chunks_by_encoding{}, mesh_bytes{}, triangles{};
+
   void CountError(protocol::ErrorCode code);
+  // A chunk sent in `encoding` with `bytes` of mesh and `triangles` (also chunks_sent).
+  void CountChunk(MeshEncoding encoding, uint64_t bytes, uint64_t triangles);
 
   // {"connections_accepted": N, ..., "chunks_generated", "cache_hits",
   //  "single_flight_joins" (from `cache`), ..., "errors": {"bad_frame": N, ...}}; errors
-  // lists only codes that occurred, by ErrorCodeName.
+  // lists only codes that occurred, by ErrorCodeName; "wire": {"meshopt": {"chunks",
+  // "mesh_bytes", "triangles", "bytes_per_triangle"}, ...} for the encodings used.
   std::string Json(const CacheCounters& cache) const;
 };
 

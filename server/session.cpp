@@ -81,8 +81,13 @@ void Session::Abort() {
 
 void Session::Send(p::ServerMessage message) {
   if (closed_ || send_shut_) return;
-  std::string frame;
-  AppendFrame(SerializeServerMessage(message), &frame);
+  Frame frame;
+  if (const auto* chunk = std::get_if<p::ChunkData>(&message)) {
+    frame.head = SerializeChunkFrameHead(*chunk);
+    frame.body = chunk->mesh.shared();
+  } else {
+    AppendFrame(SerializeServerMessage(message), &frame.head);
+  }
   queued_bytes_ += frame.size();
   queue_.push_back(std::move(frame));
   if (!writing_) {
@@ -93,16 +98,19 @@ void Session::Send(p::ServerMessage message) {
 
 void Session::Write() {
   std::vector<asio::const_buffer> buffers;
-  size_t bytes = 0;
-  for (const std::string& frame : queue_) {
-    if (buffers.size() == kBatchFrames || (bytes > 0 && bytes + frame.size() > kBatchBytes)) break;
-    buffers.push_back(asio::buffer(frame));
+  size_t bytes = 0, frames = 0;
+  for (const Frame& frame : queue_) {
+    if (frames == kBatchFrames || (bytes > 0 && bytes + frame.size() > kBatchBytes)) break;
+    buffers.push_back(asio::buffer(frame.head));
+    if (frame.body && !frame.body->empty()) buffers.push_back(asio::buffer(*frame.body));
     bytes += frame.size();
+    ++frames;
   }
   writing_ = true;
   asio::async_write(socket_, buffers,
-                    [self = shared_from_this(), frames = buffers.size()](
-                        const std::error_code& ec, size_t n) { self->OnWrite(ec, n, frames); });
+                    [self = shared_from_this(), frames](const std::error_code& ec, size_t n) {
+                      self->OnWrite(ec, n, frames);
+                    });
 }
 
 void Session::OnWrite(const std::error_code& ec, size_t n, size_t frames) {

@@ -18,8 +18,10 @@
 // The first three answer TIMEOUT (fatal).
 //
 // Writing: serialized frames wait in a queue (bytes counted for the handler's flow
-// control) and go out in batches. Closing is graceful: after the last message (a fatal
-// Error or the end of a drain) the queue is flushed, the sending side shut down, and the
+// control) and go out in batches, as gather writes. A chunk frame is a small head
+// (SerializeChunkFrameHead) plus the mesh buffer shared with the cache: the mesh is
+// never copied between the cache and the socket. Closing is graceful: after the last message (a
+// fatal Error or the end of a drain) the queue is flushed, the sending side shut down, and the
 // socket closed when the client closes or after close_timeout_ms; input meanwhile is
 // read and discarded, so that the kernel does not reset the connection and lose the
 // final message. A client that half-closes (EOF) still gets its open requests answered.
@@ -106,7 +108,13 @@ class Session : public std::enable_shared_from_this<Session>, private HandlerOut
   std::array<char, 16 * 1024> read_buffer_;
   bool reading_ = false;   // a read is outstanding
   bool peer_eof_ = false;  // the client shut down its sending side
-  std::deque<std::string> queue_;
+  // A queued frame: `head`, then `body` (a chunk's cached mesh; may be null).
+  struct Frame {
+    std::string head;
+    std::shared_ptr<const std::string> body;
+    size_t size() const { return head.size() + (body ? body->size() : 0); }
+  };
+  std::deque<Frame> queue_;
   uint64_t queued_bytes_ = 0;
   bool writing_ = false;
   bool closing_ = false;    // Close() was called: flush, then shut down

@@ -158,7 +158,8 @@ GeneratedChunk GenerateChunk(const WorldField& field, const ChunkKey& key) {
   const size_t own_faces = faces.size();
   st.faces = own_faces;
   if (own_faces == 0) {
-    out.hash = ChunkHash(out.mesh, kGeneratorVersion);
+    out.bytes = EncodeChunk(out.mesh, kGeneratorVersion);
+    out.hash = HashBytes(out.bytes);
     st.seconds = SecondsSince(start);
     return out;
   }
@@ -218,7 +219,8 @@ GeneratedChunk GenerateChunk(const WorldField& field, const ChunkKey& key) {
   }
   st.triangles = out.mesh.triangles.size();
   CanonicalizeOrder(&out.mesh);
-  out.hash = ChunkHash(out.mesh, kGeneratorVersion);
+  out.bytes = EncodeChunk(out.mesh, kGeneratorVersion);
+  out.hash = HashBytes(out.bytes);
   st.seconds = SecondsSince(start);
   return out;
 }

@@ -24,6 +24,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 
 #include "common/chunk/chunk_key.h"
 #include "common/chunk/chunk_mesh.h"
@@ -45,7 +46,8 @@ struct ChunkStats {
 
 struct GeneratedChunk {
   ChunkMesh mesh;
-  uint64_t hash = 0;  // ChunkHash(mesh, kGeneratorVersion)
+  std::string bytes;  // EncodeChunk(mesh, kGeneratorVersion): the canonical encoding
+  uint64_t hash = 0;  // HashBytes(bytes)
   ChunkStats stats;
 };
 

@@ -5,13 +5,16 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
 #include <glm/vec3.hpp>
 
+#include "common/chunk/chunk_codec.h"
 #include "common/chunk/chunk_key.h"
 
 namespace cave::protocol {
@@ -21,6 +24,9 @@ inline constexpr uint32_t kProtocolVersion = 1;
 struct Hello {
   uint32_t protocol_version = kProtocolVersion;
   std::string client_name;
+  // Mesh encodings the client decodes, preferred first; raw is always accepted, and an
+  // empty list means raw only. Values from the wire may be unknown to this build.
+  std::vector<MeshEncoding> encodings{};
 };
 
 struct ServerLimits {
@@ -42,6 +48,8 @@ struct WorldInfo {
   glm::dvec3 bounds_min{0.0}, bounds_max{0.0}, spawn{0.0};
   ServerLimits limits;
   std::string world_name;
+  // Mesh encodings the server sends, raw among them (empty from an older server: raw).
+  std::vector<MeshEncoding> encodings{};
 };
 
 struct HeldChunk {
@@ -70,12 +78,41 @@ struct Ping {
 
 using ClientMessage = std::variant<Hello, RegionRequest, Cancel, Ping>;
 
+// Immutable bytes shared without copying: a server's chunk messages point into its
+// cache. Reads as a const std::string (empty when null). Thread safety: as a
+// shared_ptr to const.
+class SharedBytes {
+ public:
+  SharedBytes() = default;
+  SharedBytes(std::string bytes)  // NOLINT: implicit, so that a string is bytes
+      : bytes_(std::make_shared<const std::string>(std::move(bytes))) {}
+  explicit SharedBytes(std::shared_ptr<const std::string> bytes) : bytes_(std::move(bytes)) {}
+
+  const std::string& str() const { return bytes_ ? *bytes_ : Empty(); }
+  operator const std::string&() const { return str(); }  // NOLINT: reads as a string
+  size_t size() const { return str().size(); }
+  const char* data() const { return str().data(); }
+  // The buffer itself (for writing without a copy); may be null.
+  const std::shared_ptr<const std::string>& shared() const { return bytes_; }
+  friend bool operator==(const SharedBytes& a, const SharedBytes& b) { return a.str() == b.str(); }
+  friend bool operator==(const SharedBytes& a, const std::string& b) { return a.str() == b; }
+  friend bool operator==(const SharedBytes& a, const char* b) { return a.str() == b; }
+
+ private:
+  static const std::string& Empty() {
+    static const std::string empty;
+    return empty;
+  }
+  std::shared_ptr<const std::string> bytes_;
+};
+
 struct ChunkData {
   uint32_t request_id = 0;
   ChunkKey key;
-  uint64_t hash = 0;
+  uint64_t hash = 0;  // of the canonical encoding (common/chunk/chunk_encoding.h)
   bool empty = false;
-  std::string mesh;  // canonical encoding (common/chunk/chunk_encoding.h)
+  SharedBytes mesh;  // the chunk in `encoding` (common/chunk/chunk_codec.h)
+  MeshEncoding encoding = MeshEncoding::kRaw;
 };
 
 struct RegionComplete {

@@ -150,7 +150,7 @@ TEST(FetchChecksTest, CatchesCorruptBytesUnderAMatchingHash) {
   // Bytes that do not decode, with the hash recomputed so that only decoding catches it.
   FakeServer fake([](std::vector<p::ChunkData>* chunks) {
     p::ChunkData& c = (*chunks)[0];
-    c.mesh.resize(c.mesh.size() - 1);
+    c.mesh = c.mesh.str().substr(0, c.mesh.size() - 1);
     c.hash = HashBytes(c.mesh);
   });
   const FetchRun f = RunFetch(fake.address(), kLo, kHi, "corrupt", {"--timeout", "10"});

@@ -18,15 +18,17 @@ CachedChunk FakeChunk(const ChunkKey& key, size_t size) {
   return c;
 }
 
-std::shared_ptr<const CachedChunk> GetNow(ChunkCache& cache, const ChunkKey& key) {
+std::shared_ptr<const CachedChunk> GetNow(ChunkCache& cache, const ChunkKey& key,
+                                          MeshEncoding encoding = MeshEncoding::kRaw) {
   std::shared_ptr<const CachedChunk> out;
-  cache.Get(key, [&](std::shared_ptr<const CachedChunk> c) { out = std::move(c); });
+  cache.Get({key, encoding}, [&](std::shared_ptr<const CachedChunk> c) { out = std::move(c); });
   return out;
 }
 
 TEST(ChunkCache, SecondGetIsAHit) {
   std::atomic<int> calls{0};
-  ChunkCache cache(1 << 20, [&](const ChunkKey& k) {
+  ChunkCache cache(1 << 20, [&](const CacheKey& key) {
+    const ChunkKey& k = key.chunk;
     ++calls;
     return FakeChunk(k, 100);
   });
@@ -46,7 +48,8 @@ TEST(ChunkCache, ConcurrentGetsOfOneKeyGenerateOnce) {
   constexpr int kThreads = 8;
   std::atomic<int> calls{0};
   ChunkCache* self = nullptr;
-  ChunkCache cache(1 << 20, [&](const ChunkKey& k) {
+  ChunkCache cache(1 << 20, [&](const CacheKey& key) {
+    const ChunkKey& k = key.chunk;
     ++calls;
     // Hold the generation until every other thread has joined it (bounded wait).
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
@@ -61,7 +64,7 @@ TEST(ChunkCache, ConcurrentGetsOfOneKeyGenerateOnce) {
   std::vector<std::thread> threads;
   for (int t = 0; t < kThreads; ++t) {
     threads.emplace_back([&, t] {
-      cache.Get({4, 4, 4}, [&, t](std::shared_ptr<const CachedChunk> c) {
+      cache.Get({{4, 4, 4}}, [&, t](std::shared_ptr<const CachedChunk> c) {
         got[t] = std::move(c);
         ++delivered;
       });
@@ -78,7 +81,8 @@ TEST(ChunkCache, ConcurrentGetsOfOneKeyGenerateOnce) {
 
 TEST(ChunkCache, DistinctKeysGenerateSeparately) {
   std::atomic<int> calls{0};
-  ChunkCache cache(1 << 20, [&](const ChunkKey& k) {
+  ChunkCache cache(1 << 20, [&](const CacheKey& key) {
+    const ChunkKey& k = key.chunk;
     ++calls;
     return FakeChunk(k, 10);
   });
@@ -91,7 +95,8 @@ TEST(ChunkCache, DistinctKeysGenerateSeparately) {
 TEST(ChunkCache, LeastRecentlyUsedIsEvictedToKeepTheBudget) {
   constexpr uint64_t kEntry = 1000 + ChunkCache::kEntryOverhead;
   std::vector<ChunkKey> generated;
-  ChunkCache cache(3 * kEntry, [&](const ChunkKey& k) {
+  ChunkCache cache(3 * kEntry, [&](const CacheKey& key) {
+    const ChunkKey& k = key.chunk;
     generated.push_back(k);
     return FakeChunk(k, 1000);
   });
@@ -116,7 +121,8 @@ TEST(ChunkCache, LeastRecentlyUsedIsEvictedToKeepTheBudget) {
 
 TEST(ChunkCache, ChunkLargerThanTheBudgetIsDeliveredButNotKept) {
   int calls = 0;
-  ChunkCache cache(500, [&](const ChunkKey& k) {
+  ChunkCache cache(500, [&](const CacheKey& key) {
+    const ChunkKey& k = key.chunk;
     ++calls;
     return FakeChunk(k, 1000);
   });
@@ -129,10 +135,31 @@ TEST(ChunkCache, ChunkLargerThanTheBudgetIsDeliveredButNotKept) {
 }
 
 TEST(ChunkCache, EvictedChunksStayValidForTheirHolders) {
-  ChunkCache cache(0, [](const ChunkKey& k) { return FakeChunk(k, 50); });
+  ChunkCache cache(0, [](const CacheKey& k) { return FakeChunk(k.chunk, 50); });
   const auto a = GetNow(cache, {9, 0, 0});
   ASSERT_TRUE(a);
   EXPECT_EQ(a->bytes, std::string(50, 'a' + 9));
+}
+
+TEST(ChunkCache, EachEncodingIsItsOwnEntryAndPeekNeverGenerates) {
+  std::vector<CacheKey> made;
+  ChunkCache cache(1 << 20, [&](const CacheKey& key) {
+    made.push_back(key);
+    CachedChunk c = FakeChunk(key.chunk, key.encoding == MeshEncoding::kRaw ? 400 : 100);
+    c.encoding = key.encoding;
+    return c;
+  });
+  EXPECT_EQ(cache.Peek({{1, 0, 0}, MeshEncoding::kRaw}), nullptr);
+  const auto raw = GetNow(cache, {1, 0, 0}, MeshEncoding::kRaw);
+  const auto packed = GetNow(cache, {1, 0, 0}, MeshEncoding::kMeshopt);
+  ASSERT_TRUE(raw && packed);
+  EXPECT_NE(raw, packed);
+  EXPECT_EQ(packed->encoding, MeshEncoding::kMeshopt);
+  EXPECT_EQ(made.size(), 2u);
+  EXPECT_EQ(cache.Peek({{1, 0, 0}, MeshEncoding::kMeshopt}), packed);
+  EXPECT_EQ(made.size(), 2u);
+  // The budget counts both encodings' bytes.
+  EXPECT_EQ(cache.counters().bytes, 500 + 2 * ChunkCache::kEntryOverhead);
 }
 
 }  // namespace

@@ -37,11 +37,14 @@ class FakeSource : public ChunkSource {
     jobs.erase(jobs.begin() + static_cast<std::ptrdiff_t>(i));
     auto chunk = std::make_shared<CachedChunk>();
     chunk->hash = hash;
+    chunk->encoding = job.encoding;
     chunk->bytes = "chunk " + job.key.ToString();
+    last = chunk;
     job.done(chunk);
   }
 
   std::vector<ChunkJob> jobs;
+  std::shared_ptr<const CachedChunk> last;  // the chunk Complete made last
   int sweeps = 0;
 };
 

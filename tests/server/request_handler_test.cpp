@@ -30,6 +30,7 @@ p::WorldInfo TestWorld() {
   w.bounds_min = glm::dvec3(-64);
   w.bounds_max = glm::dvec3(64);
   w.world_name = "test";
+  w.encodings = {MeshEncoding::kMeshopt, MeshEncoding::kRaw};
   return w;
 }
 
@@ -471,6 +472,52 @@ TEST_F(RequestHandlerTest, ClosedConnectionCancelsItsJobs) {
   running.done(chunk);
   strand_.Run();
   EXPECT_TRUE(out_.All<p::ChunkData>().empty());
+}
+
+// The encoding of a connection's chunks: the first the client lists that the server
+// offers, else raw; every chunk carries it and shares the cached bytes.
+TEST_F(RequestHandlerTest, ChunksComeInTheFirstAcceptedEncodingWithoutACopy) {
+  p::Hello hello;
+  hello.encodings = {static_cast<MeshEncoding>(9), MeshEncoding::kMeshopt, MeshEncoding::kRaw};
+  handler_.OnMessage(hello);
+  handler_.OnMessage(Box(1, glm::dvec3(1), glm::dvec3(2)));
+  ASSERT_EQ(source_.jobs.size(), 1u);
+  EXPECT_EQ(source_.jobs[0].encoding, MeshEncoding::kMeshopt);
+  source_.Complete(0, 5);
+  strand_.Run();
+  const auto chunks = out_.All<p::ChunkData>();
+  ASSERT_EQ(chunks.size(), 1u);
+  EXPECT_EQ(chunks[0].encoding, MeshEncoding::kMeshopt);
+  // The message points at the cache's buffer: nothing was copied.
+  EXPECT_EQ(chunks[0].mesh.shared().get(), &source_.last->bytes);
+  EXPECT_EQ(stats_.mesh_bytes[static_cast<size_t>(MeshEncoding::kMeshopt)].load(),
+            source_.last->bytes.size());
+}
+
+TEST_F(RequestHandlerTest, AClientNamingNoEncodingGetsRaw) {
+  Hello();
+  handler_.OnMessage(Box(1, glm::dvec3(1), glm::dvec3(2)));
+  ASSERT_EQ(source_.jobs.size(), 1u);
+  EXPECT_EQ(source_.jobs[0].encoding, MeshEncoding::kRaw);
+  CompleteAll();
+  const auto chunks = out_.All<p::ChunkData>();
+  ASSERT_EQ(chunks.size(), 1u);
+  EXPECT_EQ(chunks[0].encoding, MeshEncoding::kRaw);
+}
+
+TEST(RequestHandlerEncoding, AnEncodingTheServerDoesNotOfferFallsBackToRaw) {
+  p::WorldInfo world = TestWorld();
+  world.encodings = {MeshEncoding::kRaw};
+  FakeSource source;
+  FakeOutput out;
+  FakeStrand strand;
+  RequestHandler handler(TestConfig(), world, 1, &source, &out, strand.poster(), nullptr);
+  p::Hello hello;
+  hello.encodings = {MeshEncoding::kMeshopt};
+  handler.OnMessage(hello);
+  handler.OnMessage(Box(1, glm::dvec3(1), glm::dvec3(2)));
+  ASSERT_EQ(source.jobs.size(), 1u);
+  EXPECT_EQ(source.jobs[0].encoding, MeshEncoding::kRaw);
 }
 
 }  // namespace

@@ -17,7 +17,8 @@ using Clock = std::chrono::steady_clock;
 class GatedCache {
  public:
   GatedCache()
-      : cache(0, [this](const ChunkKey& k) {
+      : cache(0, [this](const CacheKey& key) {
+          const ChunkKey& k = key.chunk;
           std::unique_lock lock(mutex);
           if (k == ChunkKey{0, 0, 0}) {
             held = true;
@@ -171,7 +172,7 @@ TEST(Scheduler, StopAnswersQueuedJobsWithNothing) {
 
 TEST(Scheduler, SeveralWorkersGenerateInParallel) {
   std::atomic<int> running{0}, peak{0};
-  ChunkCache cache(0, [&](const ChunkKey&) {
+  ChunkCache cache(0, [&](const CacheKey&) {
     const int now = ++running;
     int p = peak.load();
     while (now > p && !peak.compare_exchange_weak(p, now)) {
