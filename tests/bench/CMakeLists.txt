@@ -1,7 +1,7 @@
 # Google Benchmark programs; built into build/<preset>/bin (see README, Benchmarks).
 file(GLOB CAVE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
 # Programs with their own main (options of their own) and more than the core to link.
-set(CAVE_BENCH_OWN_MAIN chunk_codec_bench)
+set(CAVE_BENCH_OWN_MAIN chunk_codec_bench serve_bench)
 foreach(src ${CAVE_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
