@@ -1,9 +1,11 @@
 #include "client/chunk_check.h"
 
+#include <chrono>
 #include <cstdio>
 #include <optional>
 #include <utility>
 
+#include "common/chunk/chunk_codec.h"
 #include "common/chunk/chunk_encoding.h"
 
 namespace cave {
@@ -18,29 +20,49 @@ std::string Hex(uint64_t v) {
 }  // namespace
 
 std::string CheckChunk(const protocol::ChunkData& chunk, const protocol::WorldInfo& world,
-                       std::string* kind, ChunkMesh* decoded) {
+                       std::string* kind, ChunkMesh* decoded, ChunkCheckInfo* info) {
   std::string tag, why;
   const std::string name = "chunk " + chunk.key.ToString();
   uint32_t version = 0;
   std::string error;
-  if (const uint64_t actual = HashBytes(chunk.mesh); actual != chunk.hash) {
+  ChunkCheckInfo figures;
+  // Raw is checked in place; any other encoding is decoded to canonical bytes first.
+  std::optional<std::string> unpacked;
+  if (chunk.encoding != MeshEncoding::kRaw) {
+    const auto t0 = std::chrono::steady_clock::now();
+    unpacked = DecodeMesh(chunk.mesh.str(), chunk.encoding, &error);
+    figures.decode_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  const std::string& canonical = unpacked ? *unpacked : chunk.mesh.str();
+  if (chunk.encoding != MeshEncoding::kRaw && !unpacked) {
+    tag = "decode";
+    why = name + " does not decode from " + MeshEncodingName(chunk.encoding) + ": " + error;
+  } else if (const uint64_t actual = HashBytes(canonical); actual != chunk.hash) {
+    figures.canonical_bytes = canonical.size();
     tag = "hash";
     why = name + ": hash " + Hex(chunk.hash) + " does not match its bytes (" + Hex(actual) + ")";
-  } else if (std::optional<ChunkMesh> mesh = DecodeChunk(chunk.mesh, &version, &error); !mesh) {
+  } else if (std::optional<ChunkMesh> mesh = DecodeChunk(canonical, &version, &error); !mesh) {
+    figures.canonical_bytes = canonical.size();
     tag = "decode";
     why = name + " does not decode: " + error;
-  } else if (mesh->key != chunk.key || mesh->chunk_size != static_cast<int>(world.chunk_size) ||
-             version != world.generator_version || mesh->empty() != chunk.empty) {
-    tag = "header";
-    why = name + " decodes to chunk " + mesh->key.ToString() + ", size " +
-          std::to_string(mesh->chunk_size) + ", generator " + std::to_string(version) +
-          (mesh->empty() ? ", empty" : ", not empty") + " (announced: size " +
-          std::to_string(world.chunk_size) + ", generator " +
-          std::to_string(world.generator_version) + (chunk.empty ? ", empty)" : ", not empty)");
-  } else if (decoded != nullptr) {
-    *decoded = std::move(*mesh);
+  } else {
+    figures.canonical_bytes = canonical.size();
+    figures.triangles = mesh->triangles.size();
+    if (mesh->key != chunk.key || mesh->chunk_size != static_cast<int>(world.chunk_size) ||
+        version != world.generator_version || mesh->empty() != chunk.empty) {
+      tag = "header";
+      why = name + " decodes to chunk " + mesh->key.ToString() + ", size " +
+            std::to_string(mesh->chunk_size) + ", generator " + std::to_string(version) +
+            (mesh->empty() ? ", empty" : ", not empty") + " (announced: size " +
+            std::to_string(world.chunk_size) + ", generator " +
+            std::to_string(world.generator_version) + (chunk.empty ? ", empty)" : ", not empty)");
+    } else if (decoded != nullptr) {
+      *decoded = std::move(*mesh);
+    }
   }
   if (kind) *kind = tag;
+  if (info) *info = figures;
   return why;
 }
 

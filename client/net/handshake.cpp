@@ -7,8 +7,11 @@ namespace cave {
 namespace p = protocol;
 
 std::optional<p::WorldInfo> Handshake(StreamClient* client, const std::string& client_name,
-                                      std::chrono::milliseconds timeout, std::string* error) {
-  if (!client->Send(p::Hello{p::kProtocolVersion, client_name}, timeout, error)) {
+                                      std::chrono::milliseconds timeout, std::string* error,
+                                      MeshEncoding encoding) {
+  p::Hello hello{p::kProtocolVersion, client_name};
+  if (encoding != MeshEncoding::kRaw) hello.encodings = {encoding, MeshEncoding::kRaw};
+  if (!client->Send(hello, timeout, error)) {
     return std::nullopt;
   }
   const StreamClient::Received r = client->Receive(timeout);
