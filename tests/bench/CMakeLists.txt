@@ -1,12 +1,16 @@
 # Google Benchmark programs; built into build/<preset>/bin (see README, Benchmarks).
 file(GLOB CAVE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
-# Programs with their own main (options of their own) and more than the core to link.
+# Programs with their own main (options of their own), and programs that need the
+# protobuf layer (cave_proto, which brings cave_common); the rest link the core only.
 set(CAVE_BENCH_OWN_MAIN chunk_codec_bench serve_bench)
+set(CAVE_BENCH_PROTO chunk_frame_bench)
 foreach(src ${CAVE_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   if(name IN_LIST CAVE_BENCH_OWN_MAIN)
     target_link_libraries(${name} PRIVATE cave_proto benchmark::benchmark)
+  elseif(name IN_LIST CAVE_BENCH_PROTO)
+    target_link_libraries(${name} PRIVATE cave_proto benchmark::benchmark benchmark::benchmark_main)
   else()
     target_link_libraries(${name} PRIVATE cave_common benchmark::benchmark benchmark::benchmark_main)
   endif()
