@@ -11,6 +11,6 @@ for preset in release asan; do
   echo "=== test: $preset"
   ctest --preset "$preset" -j "$(nproc)" --timeout 600
 done
-echo "=== fuzz: frame decoder and request handling, 30 s"
+echo "=== fuzz: frame decoder and request handling, chunk decoders, 30 s each"
 bash scripts/run-fuzz.sh 30
 echo "=== all tests passed in $(( $(date +%s) - start )) s"

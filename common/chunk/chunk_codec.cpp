@@ -293,11 +293,12 @@ std::optional<std::string> DecodeMeshopt(std::string_view payload, std::string* 
   if (vertex_bytes > meshopt_encodeVertexBufferBound(v, stride) ||
       index_bytes > meshopt_encodeIndexBufferBound(3 * size_t{t}, v))
     return fail("meshopt stream sizes out of range");
-  std::vector<unsigned char> streams(vertex_bytes + normal_bytes + index_bytes);
+  const size_t content = vertex_bytes + normal_bytes + index_bytes;
   if (ZSTD_findFrameCompressedSize(frame.data(), frame.size()) != frame.size())
     return fail("the zstd frame is truncated or followed by other bytes");
-  if (ZSTD_getFrameContentSize(frame.data(), frame.size()) != streams.size())
+  if (ZSTD_getFrameContentSize(frame.data(), frame.size()) != content)
     return fail("the zstd frame's size does not match the meshopt streams");
+  std::vector<unsigned char> streams(content);
   const size_t got =
       ZSTD_decompressDCtx(Zstd().d, streams.data(), streams.size(), frame.data(), frame.size());
   if (ZSTD_isError(got) || got != streams.size()) return fail("the zstd frame does not decode");

@@ -5,3 +5,8 @@ add_executable(request_fuzz request_fuzz.cpp)
 target_link_libraries(request_fuzz PRIVATE cave_server_lib)
 target_compile_options(request_fuzz PRIVATE -fsanitize=fuzzer)
 target_link_options(request_fuzz PRIVATE -fsanitize=fuzzer)
+
+add_executable(chunk_decode_fuzz chunk_decode_fuzz.cpp)
+target_link_libraries(chunk_decode_fuzz PRIVATE cave_common)
+target_compile_options(chunk_decode_fuzz PRIVATE -fsanitize=fuzzer)
+target_link_options(chunk_decode_fuzz PRIVATE -fsanitize=fuzzer)
