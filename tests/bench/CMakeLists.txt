@@ -15,3 +15,5 @@ foreach(src ${CAVE_BENCH_SOURCES})
     target_link_libraries(${name} PRIVATE cave_common benchmark::benchmark benchmark::benchmark_main)
   endif()
 endforeach()
+# The start-up benchmark loads the embedded default world through the protobuf layer.
+target_link_libraries(world_bench PRIVATE cave_proto)

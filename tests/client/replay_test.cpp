@@ -1,9 +1,7 @@
-// `cave-client record` / `replay` against the real cave-server (issue "Load testing,
-// deterministic replay, cluster", item 2): the golden manifest of the default world
-// replays against a fresh server; recording the same walk again gives the same
-// manifest; a manifest with one changed hash, a missing chunk or another generator
-// version fails, naming the request and the chunk.
-#include <filesystem>
+// `cave-client record` / `replay` against the real cave-server: the golden manifest of the default
+// world replays against a fresh server; recording the same walk again gives the same manifest; a
+// manifest with one changed hash, a missing chunk or another generator version fails, naming the
+// request and the chunk.
 #include <fstream>
 #include <string>
 #include <vector>
@@ -12,13 +10,6 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/client/server_process.h"
-
-#ifndef CAVE_GOLDEN_DIR
-// tests/CMakeLists.txt gives cave_client_tests no CAVE_GOLDEN_DIR; tests/golden is next
-// to this file's directory (CMake compiles with absolute source paths).
-#define CAVE_GOLDEN_DIR \
-  (std::filesystem::path(__FILE__).parent_path().parent_path() / "golden").string()
-#endif
 
 namespace cave::test {
 namespace {

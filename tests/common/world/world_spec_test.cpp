@@ -1,9 +1,12 @@
 #include "common/world/world_spec.h"
 
 #include <limits>
+#include <optional>
 
 #include <gtest/gtest.h>
 
+#include "common/noise/prng.h"
+#include "tests/common/world/default_world_spec.h"
 #include "tests/common/world/world_test_util.h"
 
 namespace cave {
@@ -27,7 +30,7 @@ std::string Problem(Edit edit, WorldSpec spec = OneSphere()) {
 
 TEST(WorldSpecTest, GoodSpecsPass) {
   EXPECT_FALSE(CheckWorldSpec(OneSphere()));
-  EXPECT_FALSE(CheckWorldSpec(testing::DefaultLayoutWorld()));
+  EXPECT_FALSE(CheckWorldSpec(testing::DefaultWorldSpec()));
   WorldSpec all_kinds = OneSphere();
   all_kinds.primitives.push_back(
       {Ellipsoid{glm::dvec3(5.0), glm::dvec3(1.0, 2.0, 3.0)}, 0.0, false, 2});
@@ -103,11 +106,68 @@ TEST(WorldSpecTest, RejectsAbsurdCounts) {
             }).find("too many primitives"),
             std::string::npos);
   // Speleothems over chambers a thousand voxels across.
-  EXPECT_NE(Problem([](WorldSpec& s) { s.voxel_size = 0.02; }, testing::DefaultLayoutWorld())
+  EXPECT_NE(Problem([](WorldSpec& s) { s.voxel_size = 0.02; }, testing::DefaultWorldSpec())
                 .find("speleothem"),
             std::string::npos);
-  EXPECT_NE(
-      Problem([](WorldSpec& s) { s.speleothems->ratio = 0.5; }, testing::DefaultLayoutWorld()), "");
+  EXPECT_NE(Problem([](WorldSpec& s) { s.speleothems->ratio = 0.5; }, testing::DefaultWorldSpec()),
+            "");
+}
+
+// Three explicit primitives, none with a seed, and speleothems: every derived default
+// unset.
+WorldSpec Unresolved() {
+  WorldSpec spec;
+  spec.seed = 0xC0FFEE;
+  spec.primitives = {{Sphere{glm::dvec3(0.0), 10.0}, 0.5, true},
+                     {Capsule{glm::dvec3(0.0), glm::dvec3(20.0, 0.0, 0.0), 2.0}, 0.3, false},
+                     {Sphere{glm::dvec3(20.0, 0.0, 0.0), 8.0}, 0.5, true}};
+  spec.speleothems = SpeleothemParams{{{5, 1.5, 3.0, 1.0}}, 1.5, 1};
+  return spec;
+}
+
+TEST(WorldSpecTest, ResolveDefaultsDerivesUnsetSeedsFromTheWorldSeed) {
+  const WorldSpec spec = Unresolved();
+  const WorldSpec r = ResolveDefaults(spec);
+  EXPECT_EQ(r.noise.seed, std::optional<uint64_t>(0xC0FFEE));
+  ASSERT_EQ(r.primitives.size(), 3u);
+  for (uint64_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(r.primitives[i].seed, std::optional<uint64_t>(HashCombine(0xC0FFEE, i))) << i;
+  }
+  ASSERT_TRUE(r.speleothems);
+  EXPECT_EQ(r.speleothems->seed, 0xC0FFEEu);
+  // Nothing else changes.
+  WorldSpec unseeded = r;
+  unseeded.noise.seed.reset();
+  for (WorldPrimitive& p : unseeded.primitives) p.seed.reset();
+  unseeded.speleothems->seed = 1;
+  EXPECT_EQ(testing::SpecBits(unseeded), testing::SpecBits(spec));
+  EXPECT_EQ(r.name, spec.name);
+  // Another world seed, other seeds.
+  WorldSpec other = spec;
+  other.seed += 1;
+  EXPECT_NE(ResolveDefaults(other).primitives[0].seed, r.primitives[0].seed);
+  EXPECT_NE(ResolveDefaults(other).noise.seed, r.noise.seed);
+}
+
+TEST(WorldSpecTest, ResolveDefaultsKeepsSetSeedsAndIsIdempotent) {
+  WorldSpec spec = Unresolved();
+  spec.noise.seed = 99;
+  spec.primitives[1].seed = 0;  // zero is a seed like any other, not "unset"
+  const WorldSpec r = ResolveDefaults(spec);
+  EXPECT_EQ(r.noise.seed, std::optional<uint64_t>(99));
+  EXPECT_EQ(r.primitives[0].seed, std::optional<uint64_t>(HashCombine(0xC0FFEE, 0)));
+  EXPECT_EQ(r.primitives[1].seed, std::optional<uint64_t>(0));
+  EXPECT_EQ(r.primitives[2].seed, std::optional<uint64_t>(HashCombine(0xC0FFEE, 2)));
+  EXPECT_EQ(testing::SpecBits(ResolveDefaults(r)), testing::SpecBits(r));
+}
+
+TEST(WorldSpecTest, ResolveDefaultsOfTheDefaultWorld) {
+  // The embedded default world writes the world seed only: its noise seed derives.
+  const WorldSpec& spec = testing::DefaultWorldSpec();
+  EXPECT_FALSE(spec.noise.seed);
+  const WorldSpec r = ResolveDefaults(spec);
+  EXPECT_EQ(r.noise.seed, std::optional<uint64_t>(spec.seed));
+  EXPECT_FALSE(CheckWorldSpec(r));
 }
 
 }  // namespace
