@@ -23,6 +23,12 @@ struct ChunkCheckInfo {
   uint64_t triangles = 0;        // of the canonical bytes (0 if they do not decode)
 };
 
+// Decoding speed for statistics: MB (10^6 bytes) of canonical bytes per second, 0 when
+// nothing was decoded.
+inline double DecodeRate(uint64_t canonical_bytes, double seconds) {
+  return seconds > 0 ? static_cast<double>(canonical_bytes) / seconds / 1e6 : 0.0;
+}
+
 // What is wrong with `chunk` for a server announcing `world`: "" if nothing, else a
 // reason naming the chunk. `kind` (if non-null) gets a short tag for counting:
 // "hash", "decode" (the wire encoding or the canonical bytes do not decode) or "header"

@@ -109,4 +109,20 @@ std::string CliArgs::Help() const {
   return out;
 }
 
+bool CliArgs::GetEncoding(const std::string& name, MeshEncoding fallback, MeshEncoding* out,
+                          std::string* error) const {
+  const std::optional<std::string> v = Value(name);
+  if (!v) {
+    *out = fallback;
+    return true;
+  }
+  const std::optional<MeshEncoding> e = MeshEncodingFromName(*v);
+  if (!e) {
+    *error = "--" + name + " must be raw or meshopt, not '" + *v + "'";
+    return false;
+  }
+  *out = *e;
+  return true;
+}
+
 }  // namespace cave

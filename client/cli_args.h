@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "common/chunk/chunk_codec.h"
+
 namespace cave {
 
 class CliArgs {
@@ -30,6 +32,9 @@ class CliArgs {
   bool GetDouble(const std::string& name, double fallback, double* out, std::string* error) const;
   bool GetUint64(const std::string& name, uint64_t fallback, uint64_t* out,
                  std::string* error) const;
+  // A mesh encoding by name (MeshEncodingName: raw, meshopt).
+  bool GetEncoding(const std::string& name, MeshEncoding fallback, MeshEncoding* out,
+                   std::string* error) const;
 
   // "  --name VALUE   help" lines for usage text.
   std::string Help() const;

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -107,7 +108,7 @@ class Fetch {
   bool Handshake() {
     std::string error;
     std::optional<p::WorldInfo> info =
-        cave::Handshake(client_, "cave-client fetch", timeout_, &error);
+        cave::Handshake(client_, "cave-client fetch", timeout_, &error, encoding_);
     if (!info) {
       Fail(error);
       return false;
@@ -185,6 +186,16 @@ class Fetch {
   const std::vector<std::string>& errors() const { return errors_; }
   uint64_t hash_failures() const { return hash_failures_; }
   uint64_t mesh_bytes() const { return mesh_bytes_; }
+  // Canonical bytes decoded from another encoding than raw.
+  uint64_t canonical_bytes() const { return canonical_bytes_; }
+  double decode_seconds() const { return decode_seconds_; }
+  // The chunks' encodings, comma-separated ("meshopt"; "raw" from an older server).
+  std::string encodings() const {
+    std::string out;
+    for (const std::string& e : encodings_) out += (out.empty() ? "" : ",") + e;
+    return out;
+  }
+  void set_encoding(MeshEncoding e) { encoding_ = e; }
   uint64_t float_bytes() const { return float_bytes_; }
   size_t received() const { return received_; }
   double seconds_to_first_chunk() const { return first_chunk_seconds_; }
@@ -212,10 +223,14 @@ class Fetch {
       return;
     }
     ChunkMesh decoded;
-    const RegionReceiver::Outcome o = receiver_->OnChunk(chunk, &decoded);
+    ChunkCheckInfo check;
+    const RegionReceiver::Outcome o = receiver_->OnChunk(chunk, &decoded, &check);
     received_ = receiver_->received();
     if (o.event == RegionReceiver::Event::kChunk || o.event == RegionReceiver::Event::kBadChunk) {
       mesh_bytes_ += chunk.mesh.size();
+      decode_seconds_ += check.decode_seconds;
+      if (chunk.encoding != MeshEncoding::kRaw) canonical_bytes_ += check.canonical_bytes;
+      encodings_.insert(MeshEncodingName(chunk.encoding));
     }
     if (o.event != RegionReceiver::Event::kChunk) {
       if (o.kind == "hash") ++hash_failures_;
@@ -257,10 +272,13 @@ class Fetch {
   bool quiet_;
   milliseconds timeout_;
   p::WorldInfo info_;
+  MeshEncoding encoding_ = MeshEncoding::kMeshopt;  // asked for in the Hello
   RegionReceiver* receiver_ = nullptr;
   std::map<ChunkKey, Received> slots_;  // the chunks that passed
   size_t expected_ = 0, received_ = 0;
-  uint64_t hash_failures_ = 0, mesh_bytes_ = 0, float_bytes_ = 0;
+  uint64_t hash_failures_ = 0, mesh_bytes_ = 0, float_bytes_ = 0, canonical_bytes_ = 0;
+  double decode_seconds_ = 0;        // wire encoding to canonical bytes, in total
+  std::set<std::string> encodings_;  // the encodings the chunks came in
   double first_chunk_seconds_ = 0;
   std::vector<std::string> errors_;
   bool progress_shown_ = false;
@@ -292,6 +310,7 @@ int RunFetchCommand(int argc, char** argv, int first) {
   args.AddValue("png", "render the welded region to a PNG file");
   args.AddValue("stats", "write statistics and the chunk hashes as JSON");
   args.AddValue("timeout", "seconds to wait for the connection and for each message (30)");
+  args.AddValue("encoding", "mesh encoding to ask for: meshopt (default) or raw");
   args.AddSwitch("quiet", "print nothing but errors");
   args.AddSwitch("help", "show this help");
   if (!args.Parse(static_cast<int>(rest.size()), rest.data(), 1, &error)) {
@@ -320,6 +339,10 @@ int RunFetchCommand(int argc, char** argv, int first) {
   if (!(timeout_s > 0 && timeout_s <= 86400)) return Usage("--timeout must be in (0, 86400]");
   const milliseconds timeout{static_cast<int64_t>(std::ceil(timeout_s * 1000))};
   const bool quiet = args.Has("quiet");
+  MeshEncoding encoding = MeshEncoding::kMeshopt;
+  if (!args.GetEncoding("encoding", MeshEncoding::kMeshopt, &encoding, &error)) {
+    return Usage(error);
+  }
 
   const auto start = Clock::now();
   StreamClient client;
@@ -328,6 +351,7 @@ int RunFetchCommand(int argc, char** argv, int first) {
     return 1;
   }
   Fetch fetch(&client, quiet, timeout);
+  fetch.set_encoding(encoding);
   if (!fetch.Handshake()) return 1;
   const p::WorldInfo& info = fetch.info();
   if (!quiet) {
@@ -394,12 +418,14 @@ int RunFetchCommand(int argc, char** argv, int first) {
     std::printf(
         "fetch: %zu chunks (%llu with surface), %zu triangles, %.3f MB of mesh "
         "(%.2f bytes/triangle; raw float buffers %.2f), %.2f s (first chunk after %.3f s)\n"
+        "  wire: %s, decoded in %.1f ms (%.0f MB/s of canonical bytes)\n"
         "  validation: %s (interior open edges %zu, outer open edges %zu, non-manifold edges "
         "%zu)\n",
         fetch.received(), static_cast<unsigned long long>(non_empty), triangles,
         static_cast<double>(fetch.mesh_bytes()) / 1e6, per_triangle,
         triangles > 0 ? static_cast<double>(fetch.float_bytes()) / triangles : 0.0, stream_seconds,
-        fetch.seconds_to_first_chunk(),
+        fetch.seconds_to_first_chunk(), fetch.encodings().c_str(), 1e3 * fetch.decode_seconds(),
+        DecodeRate(fetch.canonical_bytes(), fetch.decode_seconds()),
         !streamed           ? "INCOMPLETE"
         : report.seamless() ? "seamless"
                             : "BROKEN SEAMS",
@@ -436,6 +462,9 @@ int RunFetchCommand(int argc, char** argv, int first) {
     j["bytes"] = fetch.mesh_bytes();
     j["wire_bytes"] = client.bytes_received();
     j["bytes_per_triangle"] = per_triangle;
+    j["encoding"] = fetch.encodings();
+    j["decode_seconds"] = fetch.decode_seconds();
+    j["decode_mb_per_s"] = DecodeRate(fetch.canonical_bytes(), fetch.decode_seconds());
     j["raw_float_bytes"] = fetch.float_bytes();
     j["seconds"] = seconds;
     j["seconds_to_first_chunk"] = fetch.seconds_to_first_chunk();

@@ -99,7 +99,7 @@ class Session {
       return false;
     }
     std::optional<p::WorldInfo> info =
-        Handshake(&client_, "cave-client load", kConnectTimeout, &error);
+        Handshake(&client_, "cave-client load", kConnectTimeout, &error, o_.encoding);
     AccountBytes();
     if (!info) {
       Error("handshake", error);
@@ -245,6 +245,9 @@ class Session {
       case Kind::kChunk:
         ++c_->chunks;
         c_->mesh_bytes += e.mesh_bytes;
+        c_->triangles += e.triangles;
+        c_->canonical_bytes += e.canonical_bytes;
+        c_->decode_ns += static_cast<uint64_t>(e.decode_seconds * 1e9);
         held_[e.key] = e.hash;
         if (e.first) r_->first_chunk.push_back({Seconds(e.sent), Ms(Clock::now() - e.sent)});
         return true;

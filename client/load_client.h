@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "client/move_pattern.h"
+#include "common/chunk/chunk_codec.h"
 
 namespace cave {
 
@@ -37,6 +38,9 @@ struct LoadCounters {
   std::atomic<uint64_t> requests{0}, completed{0}, cancelled{0}, failed{0}, abandoned{0};
   std::atomic<uint64_t> cancels{0};
   std::atomic<uint64_t> chunks{0}, chunks_skipped{0}, mesh_bytes{0}, wire_bytes{0};
+  // Of the chunks received: triangles, and canonical bytes decoded from a compressed
+  // encoding in decode_ns nanoseconds.
+  std::atomic<uint64_t> triangles{0}, canonical_bytes{0}, decode_ns{0};
   std::atomic<uint64_t> errors{0}, validation_failures{0}, reconnects{0};
 };
 
@@ -46,6 +50,7 @@ struct LoadClientOptions {
   MovePatternKind pattern = MovePatternKind::kWalk;
   uint64_t seed = 1;  // this client's own (already combined with its index)
   double radius = 24;
+  MeshEncoding encoding = MeshEncoding::kMeshopt;         // asked for in the Hello
   std::chrono::steady_clock::time_point start, deadline;  // of the whole run
 };
 

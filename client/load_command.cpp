@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "client/chunk_check.h"
 #include "client/cli_args.h"
 #include "client/latency_plot.h"
 #include "client/load_client.h"
@@ -67,6 +68,7 @@ int RunLoadCommand(int argc, char** argv, int first) {
   args.AddValue("pattern", "how clients move: walk (default), random or hotspot");
   args.AddValue("seed", "seed of the clients' movements (1)");
   args.AddValue("radius", "radius in metres of the region around each client (24)");
+  args.AddValue("encoding", "mesh encoding to ask for: meshopt (default) or raw");
   args.AddValue("json", "write the report as JSON");
   args.AddValue("plot", "draw region latency over time to a PNG file");
   args.AddSwitch("help", "show this help");
@@ -90,7 +92,8 @@ int RunLoadCommand(int argc, char** argv, int first) {
   if (!args.GetInt("clients", 0, &clients, &error) ||
       !args.GetDouble("duration", 0, &duration, &error) ||
       !args.GetUint64("seed", 1, &seed, &error) ||
-      !args.GetDouble("radius", 24, &base.radius, &error)) {
+      !args.GetDouble("radius", 24, &base.radius, &error) ||
+      !args.GetEncoding("encoding", MeshEncoding::kMeshopt, &base.encoding, &error)) {
     return Usage(error);
   }
   if (clients < 1 || clients > kMaxLoadClients) return Usage("--clients must be in 1..1024");
@@ -165,12 +168,19 @@ int RunLoadCommand(int argc, char** argv, int first) {
   const Summary fc = Summarise(first_chunk), rg = Summarise(region);
   const uint64_t chunks = counters.chunks.load(), wire = counters.wire_bytes.load();
   const uint64_t validation = counters.validation_failures.load();
+  const double per_triangle = counters.triangles.load() > 0
+                                  ? static_cast<double>(counters.mesh_bytes.load()) /
+                                        static_cast<double>(counters.triangles.load())
+                                  : 0.0;
+  const double decode_s = static_cast<double>(counters.decode_ns.load()) / 1e9;
   std::printf(
       "load: %d clients, pattern %s, %.1f s\n"
       "  connections held at the end: %d (never connected: %d, reconnects %llu)\n"
       "  requests %llu (completed %llu, cancelled %llu, failed %llu, open at the end or "
       "dropped %llu; cancels sent %llu)\n"
       "  chunks %llu (%.1f/s), skipped as held %llu, %.2f MB/s on the wire\n"
+      "  wire: %s, %.2f mesh bytes/triangle, decoded at %.0f MB/s of canonical bytes "
+      "(%.1f us/chunk)\n"
       "  first chunk ms: p50 %.1f  p90 %.1f  p99 %.1f  max %.1f  (%zu)\n"
       "  region ms:      p50 %.1f  p90 %.1f  p99 %.1f  max %.1f  (%zu)\n"
       "  validation failures: %llu\n",
@@ -184,8 +194,10 @@ int RunLoadCommand(int argc, char** argv, int first) {
       static_cast<unsigned long long>(counters.cancels.load()),
       static_cast<unsigned long long>(chunks), static_cast<double>(chunks) / seconds,
       static_cast<unsigned long long>(counters.chunks_skipped.load()),
-      static_cast<double>(wire) / seconds / 1e6, fc.p.p50, fc.p.p90, fc.p.p99, fc.p.max, fc.count,
-      rg.p.p50, rg.p.p90, rg.p.p99, rg.p.max, rg.count,
+      static_cast<double>(wire) / seconds / 1e6, MeshEncodingName(base.encoding), per_triangle,
+      DecodeRate(counters.canonical_bytes.load(), decode_s),
+      1e6 * decode_s / std::max<double>(1, chunks), fc.p.p50, fc.p.p90, fc.p.p99, fc.p.max,
+      fc.count, rg.p.p50, rg.p.p90, rg.p.p99, rg.p.max, rg.count,
       static_cast<unsigned long long>(validation));
   for (const auto& [kind, n] : errors) {
     std::printf("  errors %s: %llu\n", kind.c_str(), static_cast<unsigned long long>(n));
@@ -215,6 +227,11 @@ int RunLoadCommand(int argc, char** argv, int first) {
     j["chunks_per_s"] = static_cast<double>(chunks) / seconds;
     j["bytes"] = wire;
     j["mesh_bytes"] = counters.mesh_bytes.load();
+    j["encoding"] = MeshEncodingName(base.encoding);
+    j["triangles"] = counters.triangles.load();
+    j["bytes_per_triangle"] = per_triangle;
+    j["decode_seconds"] = decode_s;
+    j["decode_mb_per_s"] = DecodeRate(counters.canonical_bytes.load(), decode_s);
     j["bytes_per_s"] = static_cast<double>(wire) / seconds;
     j["latency_ms"] = {{"first_chunk", ToJson(fc)}, {"region", ToJson(rg)}};
     j["errors"] = errors;

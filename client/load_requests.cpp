@@ -86,7 +86,8 @@ LoadRequests::Event LoadRequests::OnChunk(const p::ChunkData& chunk) {
                          std::to_string(chunk.request_id) + ", which is not open");
   }
   Open& open = it->second;
-  const RegionReceiver::Outcome o = open.receiver.OnChunk(chunk);
+  ChunkCheckInfo check;
+  const RegionReceiver::Outcome o = open.receiver.OnChunk(chunk, nullptr, &check);
   if (o.event != RegionReceiver::Event::kChunk) return Problem(chunk.request_id, o);
   Event e;
   e.kind = Kind::kChunk;
@@ -94,6 +95,9 @@ LoadRequests::Event LoadRequests::OnChunk(const p::ChunkData& chunk) {
   e.key = chunk.key;
   e.hash = chunk.hash;
   e.mesh_bytes = chunk.mesh.size();
+  e.triangles = check.triangles;
+  e.canonical_bytes = chunk.encoding != MeshEncoding::kRaw ? check.canonical_bytes : 0;
+  e.decode_seconds = check.decode_seconds;
   e.first = !open.any_chunk;
   e.sent = open.sent;
   open.any_chunk = true;

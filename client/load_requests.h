@@ -50,6 +50,9 @@ class LoadRequests {
     ChunkKey key;
     uint64_t hash = 0;
     uint64_t mesh_bytes = 0;
+    uint64_t triangles = 0;        // kChunk: of the decoded chunk
+    uint64_t canonical_bytes = 0;  // kChunk: decoded from another encoding than raw
+    double decode_seconds = 0;     // kChunk: wire encoding to canonical bytes
     bool first = false;
     bool violation = false;  // kProblem/kDrop caused by the server breaking the protocol
     Clock::time_point sent;

@@ -49,7 +49,8 @@ RegionReceiver::Outcome RegionReceiver::End(Event event, std::string message, st
   return {event, std::move(message), std::move(kind)};
 }
 
-RegionReceiver::Outcome RegionReceiver::OnChunk(const p::ChunkData& chunk, ChunkMesh* decoded) {
+RegionReceiver::Outcome RegionReceiver::OnChunk(const p::ChunkData& chunk, ChunkMesh* decoded,
+                                                ChunkCheckInfo* info) {
   const std::string name = "chunk " + chunk.key.ToString();
   if (ended_) {
     return {Event::kLate, name + " for request " + std::to_string(id_) + " after it ended", "late"};
@@ -62,7 +63,7 @@ RegionReceiver::Outcome RegionReceiver::OnChunk(const p::ChunkData& chunk, Chunk
   if (slot->second) return {Event::kDuplicate, name + " was sent twice", "duplicate"};
   ++received_;
   std::string kind;
-  if (std::string why = CheckChunk(chunk, world_, &kind, decoded); !why.empty()) {
+  if (std::string why = CheckChunk(chunk, world_, &kind, decoded, info); !why.empty()) {
     return {Event::kBadChunk, std::move(why), std::move(kind)};
   }
   slot->second = true;

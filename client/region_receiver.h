@@ -5,7 +5,8 @@
 // request, and says what each one means. fetch, record/replay and load all stream
 // through it, so every client checks a region the same way:
 //  - a chunk must carry this request's id, be in the region, arrive once, and pass
-//    CheckChunk (hash over the bytes, decodable, right key, chunk size and generator);
+//    CheckChunk (its wire encoding decoded, hash over the canonical bytes, decodable,
+//    right key, chunk size and generator);
 //  - RegionComplete ends the request: cancelled, or complete when its counts agree with
 //    what arrived (total = the region's chunks, sent = the chunks received, sent +
 //    skipped = total, skipped at most the held entries of the region);
@@ -24,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "client/chunk_check.h"
 #include "common/chunk/chunk_key.h"
 #include "common/chunk/chunk_mesh.h"
 #include "common/protocol/messages.h"
@@ -72,8 +74,10 @@ class RegionReceiver {
   bool Contains(const ChunkKey& key) const { return slots_.count(key) != 0; }
 
   // A chunk with this request's id. `decoded` (may be null) receives the mesh of a chunk
-  // that passes (kChunk), so a caller that keeps it does not decode twice.
-  Outcome OnChunk(const protocol::ChunkData& chunk, ChunkMesh* decoded = nullptr);
+  // that passes (kChunk), so a caller that keeps it does not decode twice; `info` (may
+  // be null) CheckChunk's figures (decode time, triangles) for a chunk that was checked.
+  Outcome OnChunk(const protocol::ChunkData& chunk, ChunkMesh* decoded = nullptr,
+                  ChunkCheckInfo* info = nullptr);
   Outcome OnComplete(const protocol::RegionComplete& done);
   // An Error naming this request's id.
   Outcome OnError(const protocol::Error& error);

@@ -10,6 +10,7 @@
 #include <string>
 #include <variant>
 
+#include "client/chunk_check.h"
 #include "client/cli_args.h"
 #include "client/load_client.h"
 #include "client/move_pattern.h"
@@ -43,12 +44,27 @@ int Fail(const char* command, const std::string& message) {
   return 1;
 }
 
+// What the chunks cost on the wire and to decode, over a whole record or replay.
+struct WireTally {
+  uint64_t mesh_bytes = 0, triangles = 0, canonical_bytes = 0;
+  double decode_seconds = 0;
+  std::string Line(MeshEncoding encoding) const {
+    char line[160];
+    std::snprintf(
+        line, sizeof line, "  wire: %s, %.2f mesh bytes/triangle, decoded in %.1f ms (%.0f MB/s)\n",
+        MeshEncodingName(encoding),
+        triangles > 0 ? static_cast<double>(mesh_bytes) / static_cast<double>(triangles) : 0.0,
+        1e3 * decode_seconds, DecodeRate(canonical_bytes, decode_seconds));
+    return line;
+  }
+};
+
 // Sends `request` and receives until its RegionComplete. The hashes of the chunks
 // received, or std::nullopt with *error (a check failed, a server Error, silence).
 std::optional<std::map<ChunkKey, uint64_t>> StreamRegion(StreamClient* client,
                                                          const p::WorldInfo& world,
                                                          const p::RegionRequest& request,
-                                                         std::string* error) {
+                                                         WireTally* tally, std::string* error) {
   std::optional<RegionReceiver> receiver =
       RegionReceiver::Create(request, world, kMaxRegionChunks, error);
   if (!receiver) return std::nullopt;
@@ -68,8 +84,15 @@ std::optional<std::map<ChunkKey, uint64_t>> StreamRegion(StreamClient* client,
         *error = "chunk " + chunk->key.ToString() + " for another request";
         return std::nullopt;
       }
-      o = receiver->OnChunk(*chunk);
-      if (o.event == RegionReceiver::Event::kChunk) got.emplace(chunk->key, chunk->hash);
+      ChunkCheckInfo check;
+      o = receiver->OnChunk(*chunk, nullptr, &check);
+      if (o.event == RegionReceiver::Event::kChunk) {
+        got.emplace(chunk->key, chunk->hash);
+        tally->mesh_bytes += chunk->mesh.size();
+        tally->triangles += check.triangles;
+        tally->decode_seconds += check.decode_seconds;
+        if (chunk->encoding != MeshEncoding::kRaw) tally->canonical_bytes += check.canonical_bytes;
+      }
     } else if (const auto* done = std::get_if<p::RegionComplete>(&r.message)) {
       o = receiver->OnComplete(*done);
       if (o.event == RegionReceiver::Event::kComplete) return got;
@@ -95,12 +118,12 @@ std::optional<std::map<ChunkKey, uint64_t>> StreamRegion(StreamClient* client,
 }
 
 std::optional<p::WorldInfo> Open(StreamClient* client, const std::string& server,
-                                 const char* command, std::string* error) {
+                                 const char* command, MeshEncoding encoding, std::string* error) {
   std::string host;
   uint16_t port = 0;
   if (!ParseHostPort(server, &host, &port, error)) return std::nullopt;
   if (!client->Connect(host, port, kTimeout, error)) return std::nullopt;
-  return Handshake(client, std::string("cave-client ") + command, kTimeout, error);
+  return Handshake(client, std::string("cave-client ") + command, kTimeout, error, encoding);
 }
 
 }  // namespace
@@ -115,6 +138,7 @@ int RunRecordCommand(int argc, char** argv, int first) {
   args.AddValue("clients", "number of clients; only 1 is supported (1)");
   args.AddValue("requests", "number of requests to record, 1..10000 (10)");
   args.AddValue("radius", "radius in metres of the region around the client (24)");
+  args.AddValue("encoding", "mesh encoding to ask for: meshopt (default) or raw");
   args.AddSwitch("help", "show this help");
   std::string error;
   if (!args.Parse(argc, argv, first, &error)) return Usage(cmd, error + " (see --help)");
@@ -144,7 +168,12 @@ int RunRecordCommand(int argc, char** argv, int first) {
   if (!pattern) return Usage(cmd, "--pattern must be walk, random or hotspot");
 
   StreamClient client;
-  const std::optional<p::WorldInfo> world = Open(&client, *server, cmd, &error);
+  MeshEncoding encoding = MeshEncoding::kMeshopt;
+  if (!args.GetEncoding("encoding", MeshEncoding::kMeshopt, &encoding, &error)) {
+    return Usage(cmd, error);
+  }
+  WireTally tally;
+  const std::optional<p::WorldInfo> world = Open(&client, *server, cmd, encoding, &error);
   if (!world) return Fail(cmd, error);
   ReplayManifest m;
   m.world = *world;
@@ -160,7 +189,7 @@ int RunRecordCommand(int argc, char** argv, int first) {
     const glm::dvec3 pos = i == 0 ? mover.position() : mover.Step(step_s);
     ViewRegion view = MakeViewRegion(*world, pos, radius, static_cast<uint32_t>(i + 1));
     std::optional<std::map<ChunkKey, uint64_t>> got =
-        StreamRegion(&client, *world, view.request, &error);
+        StreamRegion(&client, *world, view.request, &tally, &error);
     if (!got) return Fail(cmd, "request " + std::to_string(i + 1) + ": " + error);
     if (got->size() != view.keys.size()) {
       return Fail(cmd, "request " + std::to_string(i + 1) + ": " + std::to_string(got->size()) +
@@ -177,6 +206,7 @@ int RunRecordCommand(int argc, char** argv, int first) {
               requests, chunks, world->world_name.c_str(),
               static_cast<unsigned long long>(world->seed), world->generator_version,
               path->c_str());
+  std::printf("%s", tally.Line(encoding).c_str());
   return 0;
 }
 
@@ -185,6 +215,7 @@ int RunReplayCommand(int argc, char** argv, int first) {
   CliArgs args;
   args.AddValue("server", "HOST:PORT of a cave-server or balancer (required)");
   args.AddValue("manifest", "the manifest to replay (required)");
+  args.AddValue("encoding", "mesh encoding to ask for: meshopt (default) or raw");
   args.AddSwitch("help", "show this help");
   std::string error;
   if (!args.Parse(argc, argv, first, &error)) return Usage(cmd, error + " (see --help)");
@@ -204,7 +235,12 @@ int RunReplayCommand(int argc, char** argv, int first) {
   if (!m) return Usage(cmd, *path + ": " + error);
 
   StreamClient client;
-  const std::optional<p::WorldInfo> world = Open(&client, *server, cmd, &error);
+  MeshEncoding encoding = MeshEncoding::kMeshopt;
+  if (!args.GetEncoding("encoding", MeshEncoding::kMeshopt, &encoding, &error)) {
+    return Usage(cmd, error);
+  }
+  WireTally tally;
+  const std::optional<p::WorldInfo> world = Open(&client, *server, cmd, encoding, &error);
   if (!world) return Fail(cmd, error);
   if (std::string diff = CompareWorld(m->world, *world); !diff.empty()) {
     return Fail(cmd, "another world: " + diff);
@@ -216,7 +252,7 @@ int RunReplayCommand(int argc, char** argv, int first) {
     p::RegionRequest request = m->requests[i].region;
     request.request_id = static_cast<uint32_t>(i + 1);
     std::optional<std::map<ChunkKey, uint64_t>> got =
-        StreamRegion(&client, *world, request, &error);
+        StreamRegion(&client, *world, request, &tally, &error);
     if (!got) return Fail(cmd, where + ": " + error);
     if (std::string diff = CompareChunks(m->requests[i].chunks, *got); !diff.empty()) {
       return Fail(cmd, where + ": " + diff);
@@ -226,6 +262,7 @@ int RunReplayCommand(int argc, char** argv, int first) {
   client.Close();
   std::printf("replay: %zu requests, %zu chunks, all identical to %s\n", m->requests.size(), chunks,
               path->c_str());
+  std::printf("%s", tally.Line(encoding).c_str());
   return 0;
 }
 
