@@ -76,6 +76,38 @@ TEST(FetchTest, EqualsOfflineGenerateChunkByChunkAndWelded) {
   EXPECT_EQ(stopped.stats["chunks_sent"], chunks);
 }
 
+// The compressed wire encoding (fetch's default) and raw (what an older client gets)
+// deliver the same chunks: equal hashes over the canonical bytes and the same welded
+// file; meshopt at a quarter of raw's bytes per triangle, each counted by the server.
+TEST(FetchTest, RawAndMeshoptGiveTheSameChunks) {
+  ServerProcess server;
+  std::string error;
+  ASSERT_TRUE(server.Start({"--threads", "2"}, &error)) << error;
+  const p::WorldInfo info = AskWorldInfo(server);
+  const glm::dvec3 lo = info.spawn - glm::dvec3(16, 8, 16), hi = info.spawn + glm::dvec3(16, 8, 16);
+  const std::string raw_ply = TestFile("raw.ply"), packed_ply = TestFile("meshopt.ply");
+  const FetchRun raw =
+      RunFetch(server.address(), lo, hi, "raw", {"--encoding", "raw", "--out", raw_ply});
+  const FetchRun packed = RunFetch(server.address(), lo, hi, "meshopt", {"--out", packed_ply});
+  ASSERT_EQ(raw.exit_code, 0) << raw.err;
+  ASSERT_EQ(packed.exit_code, 0) << packed.err;
+  EXPECT_EQ(raw.stats["encoding"], "raw");
+  EXPECT_EQ(packed.stats["encoding"], "meshopt");
+  EXPECT_EQ(raw.stats["chunk_hashes"], packed.stats["chunk_hashes"]);
+  EXPECT_TRUE(ReadFile(raw_ply) == ReadFile(packed_ply)) << "the PLY files differ";
+  const double raw_bpt = raw.stats["bytes_per_triangle"].get<double>();
+  const double packed_bpt = packed.stats["bytes_per_triangle"].get<double>();
+  EXPECT_GT(raw_bpt, 20.0);
+  EXPECT_LT(packed_bpt, 6.0);
+  EXPECT_GT(packed.stats["decode_seconds"].get<double>(), 0.0);
+  const ServerProcess::Stopped stopped = server.Stop();
+  ASSERT_TRUE(stopped.stats.is_object()) << server.Log();
+  EXPECT_EQ(stopped.stats["wire"]["raw"]["chunks"], raw.stats["chunks"]);
+  EXPECT_EQ(stopped.stats["wire"]["meshopt"]["chunks"], packed.stats["chunks"]);
+  EXPECT_NEAR(stopped.stats["wire"]["meshopt"]["bytes_per_triangle"].get<double>(), packed_bpt,
+              1e-9);
+}
+
 TEST(FetchTest, SphereGetsTheChunksOfTheSphere) {
   ServerProcess server;
   std::string error;
