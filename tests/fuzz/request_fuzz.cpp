@@ -53,6 +53,7 @@ p::WorldInfo FuzzWorld(const cave::ServerConfig& config) {
   w.bounds_max = glm::dvec3(64);
   w.limits = cave::LimitsOf(config);
   w.world_name = "fuzz";
+  w.encodings = {cave::MeshEncoding::kMeshopt, cave::MeshEncoding::kRaw};  // as the server's
   return w;
 }
 
