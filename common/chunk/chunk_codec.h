@@ -67,19 +67,20 @@ std::optional<MeshEncoding> MeshEncodingFromName(std::string_view name);
 // True for the values this build encodes and decodes.
 bool IsKnownMeshEncoding(MeshEncoding encoding);
 
-// zstd level of the meshopt encoding, chosen by tests/bench/chunk_codec_bench.cpp: the
-// size gain above it is small while the encode time grows quickly.
+// zstd level of the meshopt encoding, chosen with tests/bench/chunk_codec_bench.cpp on
+// the default world's spawn region: levels 15 and 19 saved about 1.5 % of the bytes for
+// 2.5 to 3.5 times the encode time.
 inline constexpr int kMeshoptZstdLevel = 9;
 
-// `canonical` in `encoding`. Precondition (asserted): `canonical` is a canonical
-// encoding (EncodeChunk) of a mesh in canonical order (CanonicalizeOrder), as the
-// generator makes them; raw returns a copy.
+// `canonical` in `encoding`; raw returns a copy. Precondition (asserted): `canonical`
+// is a canonical encoding (EncodeChunk output). Only a mesh in canonical order
+// (CanonicalizeOrder, as the generator makes them) decodes back to the same bytes.
 std::string EncodeMesh(std::string_view canonical, MeshEncoding encoding);
 
 // The canonical bytes of an untrusted `payload` in `encoding`; std::nullopt with *error
 // for anything malformed: bad magic, truncated or trailing bytes, counts above
 // `max_triangles` (vertices above 3 x triangles), a zstd frame that does not decode to
-// exactly A + B bytes, a meshopt stream that does not decode, an index out of range.
+// exactly A + 4V + B bytes, a meshopt stream that does not decode, an index out of range.
 // Never reads outside `payload`. The result is checked by its hash, not here.
 std::optional<std::string> DecodeMesh(std::string_view payload, MeshEncoding encoding,
                                       std::string* error, uint64_t max_triangles = 1u << 22);
