@@ -8,8 +8,9 @@
 // (client/region_receiver.h, built by the same chunk-set rule), which must accept every
 // chunk, RegionComplete and Error the handler sends for it, with no violation.
 //
-// Input layout: byte 0 is control (bit 0: send a valid Hello first, so the fuzzer
-// reaches the request rules at once; bits 1-6: the stream is fed in pieces of 1 + that
+// Input layout: byte 0 is control (bit 0: send a valid Hello asking for meshopt chunks
+// first, so the fuzzer reaches the request rules at once; a Hello in the stream asks
+// for whatever its bytes say; bits 1-6: the stream is fed in pieces of 1 + that
 // many bytes, to exercise frames split across reads; bit 7: the send queue alternates
 // between empty and full after every frame, to exercise backpressure). The rest is the
 // byte stream from the client.
@@ -170,7 +171,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   Receivers receivers;
   cave::FrameDecoder decoder(config.max_frame_bytes);
   size_t checked = 0;
-  if (control & 1) handler.OnMessage(p::Hello{});
+  if (control & 1)
+    handler.OnMessage(p::Hello{p::kProtocolVersion, "", {cave::MeshEncoding::kMeshopt}});
 
   size_t frames = 0;
   for (size_t at = 1; at < size && !handler.closed(); at += piece) {

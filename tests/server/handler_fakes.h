@@ -10,6 +10,7 @@
 #include <variant>
 #include <vector>
 
+#include "common/chunk/chunk_codec.h"
 #include "common/chunk/chunk_encoding.h"
 #include "common/protocol/messages.h"
 #include "server/chunk_job.h"
@@ -45,7 +46,8 @@ class FakeSource : public ChunkSource {
   }
 
   // Completes job i with a real (empty) chunk: the canonical encoding of a mesh without
-  // triangles for the job's key, and its true hash, as a client's checks expect.
+  // triangles for the job's key in the job's wire encoding, and its true hash, as a
+  // client's checks expect.
   void CompleteValid(size_t i, int chunk_size, uint32_t generator_version) {
     ChunkJob job = std::move(jobs.at(i));
     jobs.erase(jobs.begin() + static_cast<std::ptrdiff_t>(i));
@@ -53,8 +55,10 @@ class FakeSource : public ChunkSource {
     mesh.key = job.key;
     mesh.chunk_size = chunk_size;
     auto chunk = std::make_shared<CachedChunk>();
-    chunk->bytes = EncodeChunk(mesh, generator_version);
-    chunk->hash = HashBytes(chunk->bytes);
+    const std::string canonical = EncodeChunk(mesh, generator_version);
+    chunk->encoding = job.encoding;
+    chunk->bytes = EncodeMesh(canonical, job.encoding);
+    chunk->hash = HashBytes(canonical);
     chunk->empty = true;
     job.done(chunk);
   }
