@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/chunk/chunk_codec.h"
 #include "common/chunk/chunk_encoding.h"
 #include "tests/client/receiver_fakes.h"
 
@@ -63,6 +64,70 @@ TEST_F(RegionReceiverTest, NamesAWrongHash) {
   EXPECT_EQ(o.kind, "hash");
   // A chunk that failed is missing at the end.
   EXPECT_EQ(receiver_->Missing().size(), 2u);
+}
+
+// A chunk of (0, 0, 0) with a surface (a quad), in the meshopt encoding.
+p::ChunkData MeshoptChunk(const p::WorldInfo& world) {
+  ChunkMesh m;
+  m.key = {0, 0, 0};
+  m.chunk_size = static_cast<int>(world.chunk_size);
+  m.positions = {{0, 0, 0}, {1024, 0, 0}, {1024, 1024, 0}, {0, 1024, 0}};
+  m.normals = {0x7fff0000u, 0x7fff0001u, 0x7ffe0000u, 0x7fff0002u};
+  m.copies = {0, 0, 0, 0};
+  m.border = {1, 0, 0, 1};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  CanonicalizeOrder(&m);
+  const std::string canonical = EncodeChunk(m, world.generator_version);
+  p::ChunkData c;
+  c.request_id = 1;
+  c.key = m.key;
+  c.mesh = EncodeMesh(canonical, MeshEncoding::kMeshopt);
+  c.encoding = MeshEncoding::kMeshopt;
+  c.hash = HashBytes(canonical);
+  return c;
+}
+
+TEST_F(RegionReceiverTest, AcceptsAMeshoptChunkCheckedAfterDecoding) {
+  ChunkMesh decoded;
+  ChunkCheckInfo info;
+  const auto o = receiver_->OnChunk(MeshoptChunk(world_), &decoded, &info);
+  EXPECT_EQ(o.event, Event::kChunk) << o.message;
+  EXPECT_EQ(decoded.triangles.size(), 2u);
+  EXPECT_EQ(info.triangles, 2u);
+  EXPECT_GT(info.canonical_bytes, MeshoptChunk(world_).mesh.size() / 2);
+}
+
+TEST(RegionReceiverMeshopt, EveryTruncatedOrFlippedPayloadIsACleanBadChunk) {
+  const p::WorldInfo world = FakeWorld();
+  const p::ChunkData good = MeshoptChunk(world);
+  std::string error;
+  const std::string canonical = *DecodeMesh(good.mesh.str(), MeshEncoding::kMeshopt, &error);
+  size_t accepted = 0;
+  for (size_t n = 0; n < good.mesh.size(); ++n) {
+    auto r = RegionReceiver::Create(TwoChunkBox(1), world, 1000, &error);
+    ASSERT_TRUE(r) << error;
+    p::ChunkData bad = good;
+    bad.mesh = good.mesh.str().substr(0, n);
+    const auto o = r->OnChunk(bad);
+    EXPECT_EQ(o.event, Event::kBadChunk) << n;
+    EXPECT_EQ(o.kind, "decode") << n << ": " << o.message;
+    // One flipped bit anywhere: refused by the decoder or by the hash, or (a bit zstd
+    // ignores, such as its frame header's unused one) the very same chunk.
+    std::string flipped = good.mesh.str();
+    flipped[n] ^= 0x10;
+    bad.mesh = flipped;
+    auto r2 = RegionReceiver::Create(TwoChunkBox(1), world, 1000, &error);
+    ASSERT_TRUE(r2) << error;
+    ChunkMesh decoded;
+    const auto o2 = r2->OnChunk(bad, &decoded);
+    if (o2.event == Event::kChunk) {
+      ++accepted;
+      EXPECT_EQ(EncodeChunk(decoded, world.generator_version), canonical) << "bit flip at " << n;
+    } else {
+      EXPECT_EQ(o2.event, Event::kBadChunk) << "bit flip at " << n;
+    }
+  }
+  EXPECT_LE(accepted, 2u);  // only bits without meaning
 }
 
 TEST_F(RegionReceiverTest, CompleteMustAgreeWithWhatArrived) {

@@ -152,12 +152,12 @@ TEST(ChunkCodec, BitFlipsAreCaughtByTheDecoderOrTheHash) {
       if (!out) {
         ++decode_errors;
         EXPECT_FALSE(error.empty());
-      } else {
-        // Only header fields outside the zstd frame survive decoding; the canonical
-        // bytes then differ, so the content hash refuses the chunk.
+      } else if (*out != canonical) {
+        // Header fields outside the zstd frame survive decoding; the canonical bytes
+        // then differ, so the content hash refuses the chunk.
         EXPECT_NE(HashBytes(*out), HashBytes(canonical));
         ++changed;
-      }
+      }  // else a bit without meaning (zstd's unused frame header bit): the same chunk
     }
   }
   EXPECT_GT(decode_errors, changed);
