@@ -24,6 +24,9 @@ constexpr char kMeshoptMagic[4] = {'C', 'V', 'M', 'Z'};
 constexpr size_t kCanonicalHeader = 32;
 constexpr size_t kMeshoptHeader = 56;
 constexpr uint32_t kNarrowStride = 8, kWideStride = 16;
+// The most the decoder lets a zstd frame expand (content / frame bytes), far above what
+// the codec's streams compress to.
+constexpr size_t kMaxExpansion = 256;
 
 // Record fields (chunk_codec.h): three position offsets of `lane` bytes, then the copy
 // id and the border mask.
@@ -294,6 +297,10 @@ std::optional<std::string> DecodeMeshopt(std::string_view payload, std::string* 
       index_bytes > meshopt_encodeIndexBufferBound(3 * size_t{t}, v))
     return fail("meshopt stream sizes out of range");
   const size_t content = vertex_bytes + normal_bytes + index_bytes;
+  // meshopt's streams of real chunks compress about 2:1; a frame claiming far more is a
+  // decompression bomb, refused before anything is allocated.
+  if (content > kMaxExpansion * frame.size() + 65536)
+    return fail("the zstd frame claims an implausible expansion");
   if (ZSTD_findFrameCompressedSize(frame.data(), frame.size()) != frame.size())
     return fail("the zstd frame is truncated or followed by other bytes");
   if (ZSTD_getFrameContentSize(frame.data(), frame.size()) != content)

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <zstd.h>
 
 #include "common/chunk/chunk_encoding.h"
 #include "common/chunk/chunk_generator.h"
@@ -177,6 +178,27 @@ TEST(ChunkCodec, HostileHeadersAreRefused) {
   EXPECT_FALSE(DecodeMesh(with_u32(48, 0xfffffff0u), MeshEncoding::kMeshopt, &error));  // A
   EXPECT_FALSE(DecodeMesh(with_u32(32, 0x7fffffffu), MeshEncoding::kMeshopt, &error));  // base
   EXPECT_FALSE(DecodeMesh(payload, static_cast<MeshEncoding>(7), &error));
+}
+
+// A small payload whose zstd frame would expand to megabytes (zeros compress
+// enormously) is refused before the decoder allocates for it.
+TEST(ChunkCodec, ADecompressionBombIsRefusedUpFront) {
+  std::string payload = EncodeMesh(Chunks().front(), MeshEncoding::kMeshopt).substr(0, 56);
+  const uint32_t v = 50000, t = 100000, a = 1000, b = 1000;
+  auto put = [&](size_t at, uint32_t x) {
+    for (int i = 0; i < 4; ++i) payload[at + i] = static_cast<char>(x >> (8 * i));
+  };
+  put(24, v);
+  put(28, t);
+  put(48, a);
+  put(52, b);
+  const std::string zeros(a + 4 * size_t{v} + b, '\0');
+  std::string frame(ZSTD_compressBound(zeros.size()), '\0');
+  frame.resize(ZSTD_compress(frame.data(), frame.size(), zeros.data(), zeros.size(), 3));
+  ASSERT_LT(frame.size(), zeros.size() / 256);
+  std::string error;
+  EXPECT_FALSE(DecodeMesh(payload + frame, MeshEncoding::kMeshopt, &error));
+  EXPECT_NE(error.find("implausible"), std::string::npos) << error;
 }
 
 }  // namespace
