@@ -33,6 +33,9 @@ find_package(Protobuf REQUIRED)
 find_path(ASIO_INCLUDE_DIR asio.hpp REQUIRED)
 find_path(XXHASH_INCLUDE_DIR xxhash.h REQUIRED)
 find_library(XXHASH_LIBRARY xxhash REQUIRED)
+find_package(meshoptimizer CONFIG REQUIRED)
+find_path(ZSTD_INCLUDE_DIR zstd.h REQUIRED)
+find_library(ZSTD_LIBRARY zstd REQUIRED)
 
 # Sources include each other by their path from the top ("common/noise/prng.h").
 include_directories(${PROJECT_SOURCE_DIR})

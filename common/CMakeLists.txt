@@ -1,8 +1,9 @@
 # The generation core: plain data in, plain data out. One static library per folder,
 # cave_<folder>, linked to the libraries of exactly the folders that cmake/layers.cmake
 # lets it include; external libraries only where a folder uses them: GLM and the
-# standard library throughout, xxHash only in chunk/, Highway only in noise/; never
-# Asio, protobuf or libpng (pictures are drawn by the client, client/render). cave_common is every folder at
+# standard library throughout, xxHash, meshoptimizer and zstd (the wire encodings) only
+# in chunk/, Highway (the SIMD noise kernel) only in noise/; never Asio, protobuf or
+# libpng (pictures are drawn by the client, client/render). cave_common is every folder at
 # once, for the layers above.
 
 # cave_common_library(FOLDER SOURCES...): the library cave_FOLDER of common/FOLDER.
@@ -68,6 +69,7 @@ cave_common_library(world
   world/world_spec.cpp)
 
 cave_common_library(chunk
+  chunk/chunk_codec.cpp
   chunk/chunk_encoding.cpp
   chunk/chunk_faces.cpp
   chunk/chunk_generator.cpp
@@ -76,8 +78,9 @@ cave_common_library(chunk
   chunk/chunk_weld.cpp
   chunk/component_cleanup.cpp
   chunk/region.cpp)
-target_include_directories(cave_chunk PRIVATE ${XXHASH_INCLUDE_DIR})
-target_link_libraries(cave_chunk PRIVATE ${XXHASH_LIBRARY})
+target_include_directories(cave_chunk PRIVATE ${XXHASH_INCLUDE_DIR} ${ZSTD_INCLUDE_DIR})
+target_link_libraries(cave_chunk PRIVATE ${XXHASH_LIBRARY} meshoptimizer::meshoptimizer
+  ${ZSTD_LIBRARY})
 
 cave_common_library(protocol
   protocol/messages.cpp

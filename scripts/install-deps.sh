@@ -16,6 +16,7 @@ packages=(
   libpng-dev
   libxxhash-dev
   libhwy-dev  # Highway: the SIMD noise kernel (common/noise/noise_batch.cpp), dynamic dispatch
+  libmeshoptimizer-dev libzstd-dev  # the compressed chunk encoding (common/chunk/chunk_codec.h)
   nlohmann-json3-dev
   python3
   haproxy  # the balancer of scripts/cluster-local.sh and the cluster tests

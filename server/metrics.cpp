@@ -49,9 +49,8 @@ void WriteCounters(PrometheusWriter& w, const ServerStats& s, const CacheCounter
           cache.evictions);
   w.Family("cave_chunk_sent_bytes_total", Type::kCounter,
            "Chunk mesh bytes sent in ChunkData messages (framing excluded), by encoding.");
-  for (size_t i = 0; i < kWireEncodings; ++i) {
-    w.Sample({{"encoding", WireEncodingName(static_cast<WireEncoding>(i))}},
-             Load(s.chunk_bytes_sent[i]));
+  for (const MeshEncoding e : {MeshEncoding::kRaw, MeshEncoding::kMeshopt}) {
+    w.Sample({{"encoding", MeshEncodingName(e)}}, Load(s.mesh_bytes[static_cast<size_t>(e)]));
   }
   Counter(w, "cave_socket_sent_bytes_total", "Bytes written to client sockets, framing included.",
           Load(s.bytes_sent));

@@ -1,5 +1,6 @@
 #include "server/request_handler.h"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <utility>
@@ -81,7 +82,14 @@ void RequestHandler::OnHello(const p::Hello& hello) {
     return;
   }
   handshaken_ = true;
-  spdlog::debug("connection {}: hello from '{}'", connection_, Printable(hello.client_name));
+  for (MeshEncoding e : hello.encodings) {
+    if (std::find(world_.encodings.begin(), world_.encodings.end(), e) != world_.encodings.end()) {
+      encoding_ = e;
+      break;
+    }
+  }
+  spdlog::debug("connection {}: hello from '{}', chunks in {}", connection_,
+                Printable(hello.client_name), MeshEncodingName(encoding_));
   output_->Send(world_);
 }
 
@@ -193,13 +201,15 @@ void RequestHandler::Flush(Requests::iterator it) {
       ++totals_.chunks_skipped;
     } else {
       if (Congested()) break;
-      output_->Send(p::ChunkData{it->first, key, c.hash, c.empty, c.bytes});
+      // The message shares the cached bytes (an aliasing pointer keeps the entry alive).
+      p::SharedBytes mesh(std::shared_ptr<const std::string>(ready->second, &c.bytes));
+      output_->Send(p::ChunkData{it->first, key, c.hash, c.empty, std::move(mesh), c.encoding});
       if (stats_ && r.sent == 0) {
         stats_->first_chunk_latency.Observe(SecondsSince(r.accepted));
       }
       ++r.sent;
       ++totals_.chunks_sent;
-      if (stats_) stats_->CountChunkSent(WireEncoding::kRaw, c.bytes.size());
+      if (stats_) stats_->CountChunk(c.encoding, c.bytes.size(), c.triangles);
     }
     r.ready.erase(ready);
     ++r.finished;
@@ -214,6 +224,7 @@ void RequestHandler::Submit(uint32_t id, Request* r) {
   next_turn_ = id + 1;
   ChunkJob job;
   job.key = r->keys[index];
+  job.encoding = encoding_;
   job.priority = SquaredDistanceToChunkCentre(job.key, r->focus, world_.voxel_size,
                                               static_cast<int>(world_.chunk_size));
   job.connection = connection_;

@@ -6,7 +6,8 @@
 // Rules (protocol.proto is the reference; codes are protocol::ErrorCode):
 //  - Hello first: anything else before it is NOT_HANDSHAKEN (fatal); a protocol version
 //    other than 1 is PROTOCOL_VERSION (fatal); a second Hello is ALREADY_HANDSHAKEN.
-//    The answer to Hello is WorldInfo.
+//    The answer to Hello is WorldInfo. The connection's chunks go out in the first
+//    encoding of the Hello's list that WorldInfo offers, else raw.
 //  - Hello's client name is at most kMaxClientNameBytes (BAD_MESSAGE, fatal); before
 //    the handshake an unparsable frame is BAD_MESSAGE and fatal too.
 //  - RegionRequest: the id must be > 0 and not open (DUPLICATE_REQUEST); at most
@@ -161,6 +162,7 @@ class RequestHandler {
   ServerStats* stats_;
 
   bool handshaken_ = false;
+  MeshEncoding encoding_ = MeshEncoding::kRaw;  // chosen at Hello
   bool draining_ = false;
   bool closed_ = false;
   Requests requests_;

@@ -71,6 +71,10 @@ class Server {
   void BeginShutdown();
   void Drain(std::chrono::steady_clock::time_point deadline);
   void Beat();
+  // The cache's generator (a worker thread): the chunk's wire bytes in key.encoding,
+  // decoded from another cached encoding if there is one, else generated; compression
+  // runs here, never on an I/O thread.
+  CachedChunk MakeEntry(const CacheKey& key);
 
   const ServerConfig config_;
   const WorldField field_;

@@ -42,11 +42,6 @@ const char* BadFrameReasonName(BadFrameReason reason) {
   return kNames[static_cast<size_t>(reason)];
 }
 
-const char* WireEncodingName(WireEncoding encoding) {
-  static constexpr const char* kNames[] = {"raw"};
-  return kNames[static_cast<size_t>(encoding)];
-}
-
 const char* GenerationPhaseName(GenerationPhase phase) {
   static constexpr const char* kNames[] = {"classify", "cleanup", "octree",
                                            "mesh",     "smooth",  "other"};
@@ -75,15 +70,19 @@ void ServerStats::CountBadFrame(BadFrameReason reason) {
   bad_frames[static_cast<size_t>(reason)].fetch_add(1, std::memory_order_relaxed);
 }
 
-void ServerStats::CountChunkSent(WireEncoding encoding, uint64_t bytes) {
+void ServerStats::CountChunk(MeshEncoding encoding, uint64_t bytes, uint64_t tris) {
   chunks_sent.fetch_add(1, std::memory_order_relaxed);
-  chunk_bytes_sent[static_cast<size_t>(encoding)].fetch_add(bytes, std::memory_order_relaxed);
+  const size_t i = static_cast<size_t>(encoding);
+  if (i >= mesh_bytes.size()) return;
+  chunks_by_encoding[i].fetch_add(1, std::memory_order_relaxed);
+  mesh_bytes[i].fetch_add(bytes, std::memory_order_relaxed);
+  triangles[i].fetch_add(tris, std::memory_order_relaxed);
 }
 
 void ServerStats::ObserveGeneration(const ChunkStats& s, double encode, uint64_t encoded_bytes) {
   // Wall seconds: what a client waits for. "other" is the canonical encoding and its hash.
-  const double phases[] = {s.wall.classify, s.wall.cleanup, s.wall.octree, s.wall.mesh,
-                           s.wall.smooth, s.wall.encode};
+  const double phases[] = {s.wall.classify, s.wall.cleanup, s.wall.octree,
+                           s.wall.mesh,     s.wall.smooth,  s.wall.encode};
   for (size_t i = 0; i < kGenerationPhases; ++i) generation[i]->Observe(phases[i]);
   encode_seconds.Observe(encode);
   if (s.triangles > 0) {
@@ -116,6 +115,19 @@ std::string ServerStats::Json(const CacheCounters& cache) const {
     const HistogramSnapshot s = h->Snapshot();
     j[name] = {{"count", s.count}, {"sum", s.sum}};
   }
+  nlohmann::ordered_json wire = nlohmann::ordered_json::object();
+  for (size_t i = 0; i < mesh_bytes.size(); ++i) {
+    const uint64_t chunks = chunks_by_encoding[i].load(), bytes = mesh_bytes[i].load(),
+                   tris = triangles[i].load();
+    if (chunks == 0) continue;
+    wire[MeshEncodingName(static_cast<MeshEncoding>(i))] = {
+        {"chunks", chunks},
+        {"mesh_bytes", bytes},
+        {"triangles", tris},
+        {"bytes_per_triangle",
+         tris > 0 ? static_cast<double>(bytes) / static_cast<double>(tris) : 0.0}};
+  }
+  j["wire"] = wire;
   return j.dump();
 }
 

@@ -37,12 +37,6 @@ inline constexpr size_t kBadFrameReasons = 5;
 // frame), "unparsable" (not a ClientMessage).
 const char* BadFrameReasonName(BadFrameReason reason);
 
-// How a chunk's mesh travels in ChunkData. Only the canonical encoding exists; a new
-// encoding adds a value here, its name in WireEncodingName and one to kWireEncodings.
-enum class WireEncoding { kRaw };
-inline constexpr size_t kWireEncodings = 1;
-const char* WireEncodingName(WireEncoding encoding);  // "raw"
-
 // The timed phases of GenerateChunk (ChunkStats::wall); kOther is its canonical encoding
 // and hash.
 enum class GenerationPhase { kClassify, kCleanup, kOctree, kMesh, kSmooth, kOther };
@@ -65,8 +59,6 @@ struct ServerStats {
   std::array<std::atomic<uint64_t>, kMessageKinds> messages{};
   // Frames rejected, by BadFrameReason.
   std::array<std::atomic<uint64_t>, kBadFrameReasons> bad_frames{};
-  // Chunk mesh bytes in ChunkData messages sent (framing excluded), by WireEncoding.
-  std::array<std::atomic<uint64_t>, kWireEncodings> chunk_bytes_sent{};
 
   // From accepting a RegionRequest to its RegionComplete, for requests that completed
   // (not cancelled).
@@ -80,19 +72,24 @@ struct ServerStats {
   // Encoded bytes per triangle of each generated chunk with triangles.
   Histogram bytes_per_triangle;
 
+  // Chunks sent, their mesh bytes (framing excluded) and triangles, by MeshEncoding value.
+  std::array<std::atomic<uint64_t>, 3> chunks_by_encoding{}, mesh_bytes{}, triangles{};
+
   void CountError(protocol::ErrorCode code);
   void CountMessage(const protocol::ClientMessage& message);
   void CountBadFrame(BadFrameReason reason);
-  // A ChunkData with `bytes` of mesh in `encoding` was queued for a client.
-  void CountChunkSent(WireEncoding encoding, uint64_t bytes);
+  // A chunk queued for a client in `encoding` with `bytes` of mesh and `triangles` (also
+  // chunks_sent).
+  void CountChunk(MeshEncoding encoding, uint64_t bytes, uint64_t triangles);
   // One generated chunk: its phases, the encoder's time and the encoding's size.
   void ObserveGeneration(const ChunkStats& stats, double encode_seconds, uint64_t encoded_bytes);
 
   // {"connections_accepted": N, ..., "chunks_generated", "cache_hits",
   //  "single_flight_joins" (from `cache`), ..., "errors": {"bad_frame": N, ...},
   //  "region_latency_seconds": {"count": N, "sum": S},
-  //  "time_to_first_chunk_seconds": {"count": N, "sum": S}}; errors lists only codes
-  // that occurred, by ErrorCodeName.
+  //  "time_to_first_chunk_seconds": {"count": N, "sum": S}, "wire": {"meshopt":
+  //  {"chunks", "mesh_bytes", "triangles", "bytes_per_triangle"}, ...}}; errors lists
+  // only codes that occurred, by ErrorCodeName; wire only the encodings used.
   std::string Json(const CacheCounters& cache) const;
 };
 

@@ -167,7 +167,11 @@ void ChunkPipeline::EncodeAndHash() {
     }
   }
   result_.stats.triangles = out.triangles.size();
-  result_.hash = ChunkHash(out, kGeneratorVersion);
+  // The order the meshopt wire encoding reproduces (chunk_mesh.h); then the bytes the
+  // hash is taken over, kept so that nobody encodes them again.
+  CanonicalizeOrder(&out);
+  result_.bytes = EncodeChunk(out, kGeneratorVersion);
+  result_.hash = HashBytes(result_.bytes);
 }
 
 void ChunkPipeline::Run(const ChunkKey& key) {

@@ -82,8 +82,11 @@ struct WorldField::BrickWork {
 
 WorldField::WorldField(const World& world, size_t brick_cache_bytes)
     : world_(world),
-      noise_(NoiseParams{world.spec().noise.kind, world.spec().seed, world.spec().noise.frequency,
-                         world.spec().noise.octaves}),
+      // The noise's own seed (World::Build resolved an unset one to the world seed);
+      // generator 2 read the world seed here, ignoring a spec's noise.seed.
+      noise_(NoiseParams{world.spec().noise.kind,
+                         world.spec().noise.seed.value_or(world.spec().seed),
+                         world.spec().noise.frequency, world.spec().noise.octaves}),
       noise_batch_(noise_),
       voxel_size_(world.spec().voxel_size),
       bias_exponent_(BiasExponent(world.spec().bias)),

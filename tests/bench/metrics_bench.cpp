@@ -3,7 +3,7 @@
 //
 //   build/release/bin/metrics_bench
 //
-// Per sent chunk the server does one CountChunkSent (two relaxed fetch_adds) and, for
+// Per sent chunk the server does one CountChunk (four relaxed fetch_adds) and, for
 // the first chunk of a request, one Observe; per generated chunk ObserveGeneration
 // (eight Observes). Compare with the ~40 ms of generating a chunk and the tens of
 // microseconds of framing and writing one from the cache.
@@ -32,10 +32,10 @@ ServerStats& Stats() {
   return stats;
 }
 
-void BM_CountChunkSent(benchmark::State& state) {
-  for (auto _ : state) Stats().CountChunkSent(WireEncoding::kRaw, 4096);
+void BM_CountChunk(benchmark::State& state) {
+  for (auto _ : state) Stats().CountChunk(MeshEncoding::kRaw, 4096, 200);
 }
-BENCHMARK(BM_CountChunkSent)->Threads(1)->Threads(2)->Threads(4);
+BENCHMARK(BM_CountChunk)->Threads(1)->Threads(2)->Threads(4);
 
 void BM_HistogramObserve(benchmark::State& state) {
   double v = 0.0001;

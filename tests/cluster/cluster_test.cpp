@@ -311,12 +311,13 @@ TEST_F(ClusterTest, FetchesSurviveAKilledReplicaAndSigtermDrains) {
   Cluster cluster;
   std::string error;
   ASSERT_TRUE(cluster.Start(3, &error)) << error << cluster.Transcript();
-  // 50 chunks: cold, about 2 s for a one-worker replica, so a kill after 300 ms is
-  // mid-stream.
-  const std::vector<std::string> box = BoxAroundSpawn(0, 32);
+  // 17 x 2 x 17 = 578 chunks: cold, about a second for a one-worker replica at ~1.5 ms
+  // a chunk (several under ASan), so a kill after 300 ms is mid-stream. (At 50 chunks,
+  // enough while a chunk took 30 ms, the fetches finished before the kill.)
+  const std::vector<std::string> box = BoxAroundSpawn(0, 128);
   ASSERT_FALSE(box.empty());
   const nlohmann::json reference = GenerateHashes(box);
-  ASSERT_TRUE(reference.is_object() && reference.size() == 50u) << reference.size();
+  ASSERT_TRUE(reference.is_object() && reference.size() > 400u) << reference.size();
 
   // Three concurrent cold fetches (leastconn: one per replica), and replica 3 killed
   // while they stream. Its fetch is cut; retried with backoff, every fetch must end with

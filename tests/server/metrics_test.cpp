@@ -85,7 +85,7 @@ TEST_F(MetricsTest, EveryFamilyHasHelpAndTypeAndConventionalNames) {
 TEST_F(MetricsTest, ValuesComeFromTheStatisticsAndTheCache) {
   stats_.CountMessage(protocol::Ping{});
   stats_.CountMessage(protocol::Ping{});
-  stats_.CountChunkSent(WireEncoding::kRaw, 1000);
+  stats_.CountChunk(MeshEncoding::kRaw, 1000, 40);
   stats_.CountBadFrame(BadFrameReason::kTooLarge);
   stats_.CountError(protocol::ErrorCode::kBadRegion);
   stats_.region_latency.Observe(0.2);
