@@ -68,7 +68,7 @@ bool Prepare(const std::string& world_name, double radius) {
     CanonicalizeOrder(&m);  // a no-op for a generator that already does it
     s.canonical = EncodeChunk(m, kGeneratorVersion);
     s.triangles = m.triangles.size();
-    s.generate_s = g.stats.seconds;
+    s.generate_s = g.stats.cpu.Total();
     constexpr int kRepeats = 5;
     const auto t0 = std::chrono::steady_clock::now();
     for (int i = 0; i < kRepeats; ++i) s.meshopt = EncodeMesh(s.canonical, MeshEncoding::kMeshopt);
