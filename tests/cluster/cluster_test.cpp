@@ -177,7 +177,7 @@ class Cluster {
 
 // A box around spawn, spawn + (shift_x, 0, 0) ± (half_xz, 8, half_xz) m, as --box
 // arguments. Half sizes of 16 m meet 18 chunks of the default world, 32 m meet 50.
-std::vector<std::string> BoxAroundSpawn(double shift_x, double half_xz = 16) {
+std::vector<std::string> BoxAroundSpawn(double shift_x, double half_xz = 16, double half_y = 8) {
   const ProgramResult info =
       RunProgram({CAVE_CLIENT_BIN, "info"}, milliseconds(20000), TestFile("info.err"));
   const nlohmann::json j = nlohmann::json::parse(info.out, nullptr, false);
@@ -187,10 +187,10 @@ std::vector<std::string> BoxAroundSpawn(double shift_x, double half_xz = 16) {
                z = j["spawn"][2].get<double>();
   return {"--box",
           std::to_string(x - half_xz),
-          std::to_string(y - 8),
+          std::to_string(y - half_y),
           std::to_string(z - half_xz),
           std::to_string(x + half_xz),
-          std::to_string(y + 8),
+          std::to_string(y + half_y),
           std::to_string(z + half_xz)};
 }
 
@@ -311,13 +311,14 @@ TEST_F(ClusterTest, FetchesSurviveAKilledReplicaAndSigtermDrains) {
   Cluster cluster;
   std::string error;
   ASSERT_TRUE(cluster.Start(3, &error)) << error << cluster.Transcript();
-  // 17 x 2 x 17 = 578 chunks: cold, about a second for a one-worker replica at ~1.5 ms
-  // a chunk (several under ASan), so a kill after 300 ms is mid-stream. (At 50 chunks,
-  // enough while a chunk took 30 ms, the fetches finished before the kill.)
-  const std::vector<std::string> box = BoxAroundSpawn(0, 128);
+  // About 21 x 2 x 21 chunks around spawn, inside the world (the server clips at its
+  // edge, offline generate does not): cold, about half a second of streaming for a
+  // one-worker replica, and the kill comes as soon as every fetch has its WorldInfo, so
+  // it lands mid-stream however fast generation is.
+  const std::vector<std::string> box = BoxAroundSpawn(0, 160, 12);
   ASSERT_FALSE(box.empty());
   const nlohmann::json reference = GenerateHashes(box);
-  ASSERT_TRUE(reference.is_object() && reference.size() > 400u) << reference.size();
+  ASSERT_TRUE(reference.is_object() && reference.size() > 600u) << reference.size();
 
   // Three concurrent cold fetches (leastconn: one per replica), and replica 3 killed
   // while they stream. Its fetch is cut; retried with backoff, every fetch must end with
@@ -326,11 +327,15 @@ TEST_F(ClusterTest, FetchesSurviveAKilledReplicaAndSigtermDrains) {
   for (int i = 0; i < 3; ++i) {
     fetches.push_back(std::make_unique<ChildProcess>());
     const std::string name = "during_kill." + std::to_string(i);
-    ASSERT_TRUE(fetches.back()->Start(FetchArgv(cluster.balancer(), box, TestFile(name + ".json")),
-                                      TestFile(name + ".err"), &error))
-        << error;
+    // Not quiet: fetch prints its "fetch: ... world" line once it has the WorldInfo.
+    std::vector<std::string> argv = FetchArgv(cluster.balancer(), box, TestFile(name + ".json"));
+    argv.pop_back();  // --quiet
+    ASSERT_TRUE(fetches.back()->Start(argv, TestFile(name + ".err"), &error)) << error;
   }
-  std::this_thread::sleep_for(milliseconds(300));
+  for (auto& f : fetches) {
+    const std::optional<std::string> line = f->ReadLine(milliseconds(20000));
+    ASSERT_TRUE(line && line->rfind("fetch: ", 0) == 0) << line.value_or("(none)");
+  }
   ::kill(cluster.replicas()[2].pid, SIGKILL);
   nlohmann::json killed_stats;
   EXPECT_EQ(cluster.WaitReplicaExit(2, &killed_stats, milliseconds(10000)), 128 + SIGKILL)
