@@ -12,6 +12,11 @@ target_compile_definitions(cave_docker_tests PRIVATE
   CAVE_SERVER_BIN="$<TARGET_FILE:cave-server>"
   CAVE_DOCKER_DIR="${PROJECT_SOURCE_DIR}/docker"
   CAVE_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+# GCC 12 at -O1 with the sanitizers reports a false maybe-uninitialized inside <regex>'s
+# std::function (libstdc++ headers, not this file).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(cave_docker_tests PRIVATE -Wno-maybe-uninitialized)
+endif()
 add_dependencies(cave_docker_tests cave-server)
 gtest_discover_tests(cave_docker_tests DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS integration TIMEOUT 120)
