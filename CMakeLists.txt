@@ -37,6 +37,7 @@ add_subdirectory(common)
 add_subdirectory(proto)
 add_subdirectory(server)
 add_subdirectory(client)
+add_subdirectory(client/web)
 
 if(CAVE_BUILD_TESTS)
   find_package(GTest CONFIG REQUIRED)

@@ -18,7 +18,12 @@ packages=(
   nlohmann-json3-dev
   python3
   haproxy  # the balancer of scripts/cluster-local.sh and the cluster tests
+  nodejs  # the browser viewer's build (esbuild) and tests (client/web)
+  chromium  # the viewer's end-to-end test: headless, driven by puppeteer-core
 )
+# Debian's nodejs needs its npm package; a Node.js that brings npm itself (NodeSource's
+# build provides and conflicts with Debian's npm) does not.
+command -v npm >/dev/null 2>&1 || packages+=(npm)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -27,12 +32,19 @@ done
 
 if [ "${#missing[@]}" -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages present"
-  exit 0
+else
+  echo "install-deps: installing ${missing[*]}"
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get update
+  $sudo apt-get install -y --no-install-recommends "${missing[@]}"
 fi
 
-echo "install-deps: installing ${missing[*]}"
-sudo=""
-[ "$(id -u)" -eq 0 ] || sudo="sudo"
-export DEBIAN_FRONTEND=noninteractive
-$sudo apt-get update
-$sudo apt-get install -y --no-install-recommends "${missing[@]}"
+# The viewer's npm packages, exactly as package-lock.json pins them; skipped when
+# node_modules already matches the lock file (npm ci would delete and reinstall it).
+web="$(dirname "$0")/../client/web"
+if ! cmp -s "$web/package-lock.json" "$web/node_modules/.cave-lock"; then
+  echo "install-deps: npm ci in client/web"
+  (cd "$web" && npm ci --no-audit --no-fund && cp package-lock.json node_modules/.cave-lock)
+fi

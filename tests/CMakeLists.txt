@@ -42,6 +42,9 @@ if(CAVE_CLIENT_TESTS)
   gtest_discover_tests(cave_client_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration)
 endif()
 
+# The browser viewer's node tests and its end-to-end test in headless Chromium.
+add_subdirectory(client/web)
+
 # The cluster on loopback: replicas behind HAProxy (scripts/cluster-local.sh).
 add_subdirectory(cluster)
 
