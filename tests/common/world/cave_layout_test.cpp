@@ -10,6 +10,7 @@
 #include <glm/common.hpp>
 
 #include "common/world/primitive_index.h"
+#include "tests/common/world/default_world_spec.h"
 #include "tests/common/world/world_test_util.h"
 
 namespace cave {
@@ -17,10 +18,9 @@ namespace {
 
 using testing::PrimitivesBits;
 
+// The layout of the embedded default world.
 LayoutSpec DefaultLayout() {
-  LayoutSpec layout;
-  layout.enabled = true;
-  return layout;
+  return testing::DefaultWorldSpec().layout;
 }
 
 Aabb BoundsOf(const WorldPrimitive& p) {
@@ -120,7 +120,10 @@ TEST(CaveLayoutTest, SameSeedSameBitsOtherSeedDiffers) {
 TEST(CaveLayoutTest, SeedsAreDistinct) {
   const std::vector<WorldPrimitive> prims = GenerateLayout(DefaultLayout(), 1);
   std::set<uint64_t> seeds;
-  for (const WorldPrimitive& p : prims) seeds.insert(p.seed);
+  for (const WorldPrimitive& p : prims) {
+    ASSERT_TRUE(p.seed);
+    seeds.insert(*p.seed);
+  }
   EXPECT_EQ(seeds.size(), prims.size());
 }
 
