@@ -2,7 +2,8 @@
 # fuzz target link the same code.
 find_package(nlohmann_json CONFIG REQUIRED)
 add_library(cave_server_lib STATIC chunk_cache.cpp request_handler.cpp scheduler.cpp
-  server.cpp server_config.cpp server_stats.cpp session.cpp session_registry.cpp)
+  server.cpp server_config.cpp server_stats.cpp session.cpp session_registry.cpp
+  websocket_session.cpp)
 target_include_directories(cave_server_lib PUBLIC ${ASIO_INCLUDE_DIR})
 target_compile_definitions(cave_server_lib PUBLIC ASIO_STANDALONE ASIO_NO_DEPRECATED)
 target_link_libraries(cave_server_lib

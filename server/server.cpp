@@ -119,15 +119,26 @@ void Server::Accept() {
           });
           return;
         }
-        auto session = std::make_shared<Session>(std::move(socket), ++next_session_, context_);
+        auto session = std::make_shared<Session>(std::move(socket), registry_.NextId(), context_);
         session->Start(registry_.Admit(session));
         Accept();
       });
 }
 
+std::shared_ptr<WebSocketSession> Server::OpenWebSocket(WebSocketLink* link) {
+  if (draining_.load()) return nullptr;
+  auto session = std::make_shared<WebSocketSession>(asio::make_strand(io_), registry_.NextId(),
+                                                    context_, link);
+  session->Start(registry_.Admit(session));
+  // A shutdown that began meanwhile may have missed it in ShutdownAll.
+  if (draining_.load()) session->BeginShutdown();
+  return session;
+}
+
 void Server::BeginShutdown() {
   if (shutting_down_) return;
   shutting_down_ = true;
+  draining_.store(true);
   std::error_code ignored;
   acceptor_.close(ignored);
   accept_timer_.cancel();

@@ -8,6 +8,7 @@
 // Thread safety: construct, Listen and Run from one thread; Run blocks.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -27,6 +28,7 @@
 #include "server/server_stats.h"
 #include "server/session.h"
 #include "server/session_registry.h"
+#include "server/websocket_session.h"
 
 namespace cave {
 
@@ -44,6 +46,12 @@ class Server {
   bool Listen(std::string* error);
   // The bound port (the real one when config.port is 0); valid after Listen.
   uint16_t port() const;
+
+  // A session for a WebSocket connection that reached /ws (http_listener.h), admitted
+  // under max_connections like a TCP one (else it answers SERVER_FULL) and started on
+  // a strand of the I/O threads; `link` must outlive its OnDisconnected. Null once the
+  // shutdown began (the listener then refuses the upgrade). Any thread.
+  std::shared_ptr<WebSocketSession> OpenWebSocket(WebSocketLink* link);
 
   // Serves until SIGINT or SIGTERM, shuts down gracefully, and returns the statistics
   // as one line of JSON (ServerStats::Json).
@@ -68,8 +76,8 @@ class Server {
   asio::steady_timer drain_timer_;
   asio::steady_timer accept_timer_;  // retry after a failed accept (e.g. out of descriptors)
   SessionContext context_;
-  uint64_t next_session_ = 0;
   bool shutting_down_ = false;
+  std::atomic<bool> draining_{false};  // shutting_down_ for other threads
 };
 
 }  // namespace cave

@@ -46,10 +46,9 @@
 #include "server/request_handler.h"
 #include "server/server_config.h"
 #include "server/server_stats.h"
+#include "server/session_registry.h"
 
 namespace cave {
-
-class SessionRegistry;
 
 // What every session shares; owned by the server, which outlives its sessions.
 struct SessionContext {
@@ -60,7 +59,9 @@ struct SessionContext {
   SessionRegistry* registry = nullptr;
 };
 
-class Session : public std::enable_shared_from_this<Session>, private HandlerOutput {
+class Session : public std::enable_shared_from_this<Session>,
+                public RegisteredSession,
+                private HandlerOutput {
  public:
   // `socket` must have been accepted with a strand as its executor.
   Session(asio::ip::tcp::socket socket, uint64_t id, const SessionContext& context);
@@ -69,11 +70,11 @@ class Session : public std::enable_shared_from_this<Session>, private HandlerOut
   // Starts serving; with `admitted` false it answers SERVER_FULL and closes instead.
   void Start(bool admitted);
   // The server is stopping: Goodbye, finish the chunks in flight, close.
-  void BeginShutdown();
+  void BeginShutdown() override;
   // Closes the socket now (end of the server's drain).
-  void Abort();
+  void Abort() override;
 
-  uint64_t id() const { return id_; }
+  uint64_t id() const override { return id_; }
 
  private:
   using Clock = std::chrono::steady_clock;

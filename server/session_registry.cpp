@@ -2,16 +2,14 @@
 
 #include <vector>
 
-#include "server/session.h"
-
 namespace cave {
 namespace {
 
 // Live sessions of `sessions`, collected under the caller's lock so that they can be
 // called without it.
-std::vector<std::shared_ptr<Session>> LiveSessions(
-    const std::map<uint64_t, std::weak_ptr<Session>>& sessions) {
-  std::vector<std::shared_ptr<Session>> out;
+std::vector<std::shared_ptr<RegisteredSession>> LiveSessions(
+    const std::map<uint64_t, std::weak_ptr<RegisteredSession>>& sessions) {
+  std::vector<std::shared_ptr<RegisteredSession>> out;
   for (const auto& [id, weak] : sessions) {
     if (auto s = weak.lock()) out.push_back(std::move(s));
   }
@@ -23,7 +21,7 @@ std::vector<std::shared_ptr<Session>> LiveSessions(
 SessionRegistry::SessionRegistry(uint32_t max_sessions, ServerStats* stats)
     : max_(max_sessions), stats_(stats) {}
 
-bool SessionRegistry::Admit(const std::shared_ptr<Session>& session) {
+bool SessionRegistry::Admit(const std::shared_ptr<RegisteredSession>& session) {
   std::lock_guard lock(mutex_);
   if (sessions_.size() >= max_) {
     stats_->connections_rejected.fetch_add(1, std::memory_order_relaxed);
@@ -40,7 +38,7 @@ void SessionRegistry::Remove(uint64_t id) {
 }
 
 void SessionRegistry::ShutdownAll() {
-  std::vector<std::shared_ptr<Session>> live;
+  std::vector<std::shared_ptr<RegisteredSession>> live;
   {
     std::lock_guard lock(mutex_);
     live = LiveSessions(sessions_);
@@ -49,7 +47,7 @@ void SessionRegistry::ShutdownAll() {
 }
 
 void SessionRegistry::AbortAll() {
-  std::vector<std::shared_ptr<Session>> live;
+  std::vector<std::shared_ptr<RegisteredSession>> live;
   {
     std::lock_guard lock(mutex_);
     live = LiveSessions(sessions_);

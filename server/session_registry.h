@@ -6,6 +6,7 @@
 // strands).
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <map>
@@ -16,7 +17,17 @@
 
 namespace cave {
 
-class Session;
+// What the registry needs of a session, whatever its transport (TCP: session.h,
+// WebSocket: websocket_session.h).
+class RegisteredSession {
+ public:
+  virtual ~RegisteredSession() = default;
+  virtual uint64_t id() const = 0;
+  // The server is stopping: Goodbye, finish the chunks in flight, close. Any thread.
+  virtual void BeginShutdown() = 0;
+  // Close now (the end of the server's drain). Any thread.
+  virtual void Abort() = 0;
+};
 
 class SessionRegistry {
  public:
@@ -25,7 +36,9 @@ class SessionRegistry {
 
   // Adds the session if fewer than max_sessions are live and returns true; otherwise
   // returns false (the caller starts it as rejected: SERVER_FULL).
-  bool Admit(const std::shared_ptr<Session>& session);
+  bool Admit(const std::shared_ptr<RegisteredSession>& session);
+  // A fresh session id (ids of every transport share one sequence, for the logs).
+  uint64_t NextId() { return next_id_.fetch_add(1, std::memory_order_relaxed) + 1; }
   // Forgets a session (closing or destroyed). Idempotent; unknown ids are ignored.
   void Remove(uint64_t id);
 
@@ -40,7 +53,8 @@ class SessionRegistry {
   const uint32_t max_;
   ServerStats* stats_;
   mutable std::mutex mutex_;
-  std::map<uint64_t, std::weak_ptr<Session>> sessions_;
+  std::map<uint64_t, std::weak_ptr<RegisteredSession>> sessions_;
+  std::atomic<uint64_t> next_id_{0};
 };
 
 }  // namespace cave
