@@ -1,8 +1,9 @@
 # The generation core: plain data in, plain data out. One static library per folder,
 # cave_<folder>, linked to the libraries of exactly the folders that cmake/layers.cmake
 # lets it include; external libraries only where a folder uses them: GLM and the
-# standard library throughout, xxHash only in chunk/; never Asio, protobuf or libpng
-# (pictures are drawn by the client, client/render). cave_common is every folder at
+# standard library throughout, xxHash, meshoptimizer and zstd (the wire encodings) only
+# in chunk/, Highway (the SIMD noise kernel) only in noise/; never Asio, protobuf or
+# libpng (pictures are drawn by the client, client/render). cave_common is every folder at
 # once, for the layers above.
 
 # cave_common_library(FOLDER SOURCES...): the library cave_FOLDER of common/FOLDER.
@@ -22,10 +23,14 @@ endfunction()
 cave_common_library(noise
   noise/fractal_noise.cpp
   noise/lattice_hash.cpp
+  noise/noise_batch.cpp
   noise/noise_kind.cpp
   noise/perlin_noise.cpp
   noise/prng.cpp
   noise/simplex_noise.cpp)
+
+# The SIMD noise kernel (noise_batch.cpp, dynamic dispatch) is the one user of Highway.
+target_link_libraries(cave_noise PRIVATE hwy::hwy)
 
 cave_common_library(mesh
   mesh/mesh_validation.cpp
@@ -56,6 +61,7 @@ cave_common_library(surface
   surface/vertex_normals.cpp)
 
 cave_common_library(world
+  world/brick_cache.cpp
   world/cave_layout.cpp
   world/primitive_index.cpp
   world/world.cpp
@@ -63,14 +69,18 @@ cave_common_library(world
   world/world_spec.cpp)
 
 cave_common_library(chunk
+  chunk/chunk_codec.cpp
   chunk/chunk_encoding.cpp
+  chunk/chunk_faces.cpp
   chunk/chunk_generator.cpp
   chunk/chunk_mesh.cpp
+  chunk/chunk_pipeline.cpp
   chunk/chunk_weld.cpp
   chunk/component_cleanup.cpp
   chunk/region.cpp)
-target_include_directories(cave_chunk PRIVATE ${XXHASH_INCLUDE_DIR})
-target_link_libraries(cave_chunk PRIVATE ${XXHASH_LIBRARY})
+target_include_directories(cave_chunk PRIVATE ${XXHASH_INCLUDE_DIR} ${ZSTD_INCLUDE_DIR})
+target_link_libraries(cave_chunk PRIVATE ${XXHASH_LIBRARY} meshoptimizer::meshoptimizer
+  ${ZSTD_LIBRARY})
 
 cave_common_library(protocol
   protocol/messages.cpp

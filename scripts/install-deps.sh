@@ -15,9 +15,14 @@ packages=(
   libbenchmark-dev
   libpng-dev
   libxxhash-dev
+  libhwy-dev  # Highway: the SIMD noise kernel (common/noise/noise_batch.cpp), dynamic dispatch
+  libmeshoptimizer-dev libzstd-dev  # the compressed chunk encoding (common/chunk/chunk_codec.h)
   nlohmann-json3-dev
   python3
   haproxy  # the balancer of scripts/cluster-local.sh and the cluster tests
+  libcivetweb-dev  # cave-server's HTTP listener (/metrics, /healthz, /readyz)
+  prometheus  # promtool and the server: the metrics tests scrape with a real Prometheus
+  libyaml-cpp-dev  # the manifest tests parse docker/ and docker/k8s/
   nodejs  # the browser viewer's build (esbuild) and tests (client/web)
   chromium  # the viewer's end-to-end test: headless, driven by puppeteer-core
 )

@@ -1,5 +1,6 @@
 #include "server/request_handler.h"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <utility>
@@ -8,6 +9,7 @@
 
 #include "common/chunk/region.h"
 #include "common/protocol/region_chunks.h"
+#include "server/structured_log.h"
 
 namespace cave {
 namespace {
@@ -19,6 +21,10 @@ std::string Printable(const std::string& s) {
   std::string out;
   for (char c : s.substr(0, 64)) out.push_back(c >= 0x20 && c < 0x7f ? c : '?');
   return out;
+}
+
+double SecondsSince(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
 }  // namespace
@@ -40,6 +46,7 @@ RequestHandler::~RequestHandler() {
 
 void RequestHandler::OnMessage(const p::ClientMessage& message) {
   if (closed_) return;
+  if (stats_) stats_->CountMessage(message);
   if (const auto* hello = std::get_if<p::Hello>(&message)) {
     OnHello(*hello);
     return;
@@ -75,7 +82,14 @@ void RequestHandler::OnHello(const p::Hello& hello) {
     return;
   }
   handshaken_ = true;
-  spdlog::debug("connection {}: hello from '{}'", connection_, Printable(hello.client_name));
+  for (MeshEncoding e : hello.encodings) {
+    if (std::find(world_.encodings.begin(), world_.encodings.end(), e) != world_.encodings.end()) {
+      encoding_ = e;
+      break;
+    }
+  }
+  spdlog::debug("connection {}: hello from '{}', chunks in {}", connection_,
+                Printable(hello.client_name), MeshEncodingName(encoding_));
   output_->Send(world_);
 }
 
@@ -108,10 +122,12 @@ void RequestHandler::OnRegion(const p::RegionRequest& request) {
   r.keys = std::move(chunks.keys);
   for (const p::HeldChunk& h : request.held) r.held[h.key] = h.hash;
   r.cancelled = std::make_shared<std::atomic<bool>>(false);
+  r.accepted = std::chrono::steady_clock::now();
   spdlog::debug("connection {}: request {} for {} chunks ({} held)", connection_, id, r.keys.size(),
                 r.held.size());
   requests_.emplace(id, std::move(r));
   if (stats_) stats_->requests.fetch_add(1, std::memory_order_relaxed);
+  ++totals_.requests;
   Pump();
 }
 
@@ -182,11 +198,18 @@ void RequestHandler::Flush(Requests::iterator it) {
     if (held != r.held.end() && held->second == c.hash) {
       ++r.skipped;
       if (stats_) stats_->chunks_skipped.fetch_add(1, std::memory_order_relaxed);
+      ++totals_.chunks_skipped;
     } else {
       if (Congested()) break;
-      output_->Send(p::ChunkData{it->first, key, c.hash, c.empty, c.bytes});
+      // The message shares the cached bytes (an aliasing pointer keeps the entry alive).
+      p::SharedBytes mesh(std::shared_ptr<const std::string>(ready->second, &c.bytes));
+      output_->Send(p::ChunkData{it->first, key, c.hash, c.empty, std::move(mesh), c.encoding});
+      if (stats_ && r.sent == 0) {
+        stats_->first_chunk_latency.Observe(SecondsSince(r.accepted));
+      }
       ++r.sent;
-      if (stats_) stats_->chunks_sent.fetch_add(1, std::memory_order_relaxed);
+      ++totals_.chunks_sent;
+      if (stats_) stats_->CountChunk(c.encoding, c.bytes.size(), c.triangles);
     }
     r.ready.erase(ready);
     ++r.finished;
@@ -201,6 +224,7 @@ void RequestHandler::Submit(uint32_t id, Request* r) {
   next_turn_ = id + 1;
   ChunkJob job;
   job.key = r->keys[index];
+  job.encoding = encoding_;
   job.priority = SquaredDistanceToChunkCentre(job.key, r->focus, world_.voxel_size,
                                               static_cast<int>(world_.chunk_size));
   job.connection = connection_;
@@ -216,6 +240,18 @@ void RequestHandler::Submit(uint32_t id, Request* r) {
 
 void RequestHandler::Finish(Requests::iterator it, bool cancelled) {
   const Request& r = it->second;
+  const double seconds = SecondsSince(r.accepted);
+  if (stats_ && !cancelled) stats_->region_latency.Observe(seconds);
+  if (spdlog::should_log(spdlog::level::debug)) {  // the fields cost allocations
+    LogEvent(spdlog::level::debug, "request_done",
+             {{"connection", connection_},
+              {"request", it->first},
+              {"cancelled", cancelled},
+              {"seconds", seconds},
+              {"chunks", r.keys.size()},
+              {"sent", r.sent},
+              {"skipped", r.skipped}});
+  }
   output_->Send(p::RegionComplete{it->first, static_cast<uint32_t>(r.keys.size()), r.sent,
                                   r.skipped, cancelled});
   Drop(it);
@@ -276,6 +312,7 @@ void RequestHandler::SendError(uint32_t request_id, p::ErrorCode code, const std
   spdlog::debug("connection {}: error {} ({}){}", connection_, p::ErrorCodeName(code), message,
                 fatal ? ", closing" : "");
   if (stats_) stats_->CountError(code);
+  ++totals_.errors;
   output_->Send(p::Error{request_id, code, message, fatal, p::ScopeOf(code, fatal)});
 }
 

@@ -6,7 +6,8 @@
 // Rules (protocol.proto is the reference; codes are protocol::ErrorCode):
 //  - Hello first: anything else before it is NOT_HANDSHAKEN (fatal); a protocol version
 //    other than 1 is PROTOCOL_VERSION (fatal); a second Hello is ALREADY_HANDSHAKEN.
-//    The answer to Hello is WorldInfo.
+//    The answer to Hello is WorldInfo. The connection's chunks go out in the first
+//    encoding of the Hello's list that WorldInfo offers, else raw.
 //  - Hello's client name is at most kMaxClientNameBytes (BAD_MESSAGE, fatal); before
 //    the handshake an unparsable frame is BAD_MESSAGE and fatal too.
 //  - RegionRequest: the id must be > 0 and not open (DUPLICATE_REQUEST); at most
@@ -37,6 +38,7 @@
 // `post`.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -107,6 +109,14 @@ class RequestHandler {
   // The server owes the client something: open requests or chunks in flight.
   bool busy() const { return !requests_.empty() || in_flight_ > 0; }
 
+  // What this connection got, for its closing log line.
+  struct Totals {
+    uint64_t requests = 0;  // RegionRequests accepted
+    uint64_t chunks_sent = 0, chunks_skipped = 0;
+    uint64_t errors = 0;  // Error messages sent
+  };
+  const Totals& totals() const { return totals_; }
+
  private:
   struct Request {
     uint64_t serial = 0;         // tells a reused id's callbacks from the old ones
@@ -118,6 +128,7 @@ class RequestHandler {
     std::map<size_t, std::shared_ptr<const CachedChunk>> ready;  // arrived, not yet sent
     uint32_t sent = 0, skipped = 0;
     CancelFlag cancelled;
+    std::chrono::steady_clock::time_point accepted;  // for the latency histograms
   };
   using Requests = std::map<uint32_t, Request>;
 
@@ -151,6 +162,7 @@ class RequestHandler {
   ServerStats* stats_;
 
   bool handshaken_ = false;
+  MeshEncoding encoding_ = MeshEncoding::kRaw;  // chosen at Hello
   bool draining_ = false;
   bool closed_ = false;
   Requests requests_;
@@ -159,6 +171,7 @@ class RequestHandler {
   // whose jobs have not come back yet (they still hold a place in the scheduler).
   size_t in_flight_ = 0;
   uint32_t next_turn_ = 0;  // submission resumes at the first request id >= this
+  Totals totals_;
 };
 
 }  // namespace cave

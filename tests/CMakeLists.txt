@@ -24,6 +24,10 @@ target_compile_definitions(cave_common_tests PRIVATE
   CAVE_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
   CAVE_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 gtest_discover_tests(cave_common_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+# The same suite once more with the SIMD noise kernel forced onto Highway's scalar
+# target (common/noise/noise_batch.h): every batch-vs-scalar comparison then runs there.
+add_test(NAME NoiseBatchScalarTarget COMMAND cave_common_tests)
+set_tests_properties(NoiseBatchScalarTarget PROPERTIES ENVIRONMENT CAVE_NOISE_SCALAR=1 LABELS unit)
 
 # Unit tests of the protobuf layer (conversion and loading of world specs).
 file(GLOB_RECURSE CAVE_PROTO_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/proto/*_test.cpp)
@@ -39,6 +43,7 @@ file(GLOB_RECURSE CAVE_SERVER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 add_executable(cave_server_tests ${CAVE_SERVER_TESTS})
 target_link_libraries(cave_server_tests PRIVATE cave_server_lib GTest::gtest GTest::gtest_main)
 target_compile_definitions(cave_server_tests PRIVATE
+  CAVE_VERSION="${PROJECT_VERSION}"
   CAVE_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 gtest_discover_tests(cave_server_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
@@ -62,6 +67,7 @@ if(CAVE_CLIENT_TESTS)
   target_compile_definitions(cave_client_tests PRIVATE
     CAVE_CLIENT_BIN="$<TARGET_FILE:cave-client>"
     CAVE_SERVER_BIN="$<TARGET_FILE:cave-server>"
+    CAVE_DOCKER_DIR="${PROJECT_SOURCE_DIR}/docker"
     CAVE_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
     CAVE_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
   add_dependencies(cave_client_tests cave-client cave-server)
@@ -87,3 +93,6 @@ target_compile_definitions(cave_lifecycle_tests PRIVATE
   CAVE_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 add_dependencies(cave_lifecycle_tests cave-server cave-client)
 gtest_discover_tests(cave_lifecycle_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration)
+
+# docker/'s manifests, compose file, Prometheus and Grafana configuration.
+add_subdirectory(docker)

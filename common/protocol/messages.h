@@ -5,13 +5,16 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
 #include <glm/vec3.hpp>
 
+#include "common/chunk/chunk_codec.h"
 #include "common/chunk/chunk_key.h"
 
 namespace cave::protocol {
@@ -21,6 +24,9 @@ inline constexpr uint32_t kProtocolVersion = 1;
 struct Hello {
   uint32_t protocol_version = kProtocolVersion;
   std::string client_name;
+  // Mesh encodings the client decodes, preferred first; raw is always accepted, and an
+  // empty list means raw only. Values from the wire may be unknown to this build.
+  std::vector<MeshEncoding> encodings{};
 };
 
 struct ServerLimits {
@@ -34,6 +40,13 @@ struct ServerLimits {
   uint32_t max_connections = 0;
 };
 
+// GCC 12 at -O2 reports WorldInfo's implicit copy inside ServerMessage (a variant that
+// also holds ChunkData's shared buffer) as maybe-uninitialized: a false positive (every
+// member has an initializer), silenced for this type only.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 struct WorldInfo {
   uint32_t protocol_version = kProtocolVersion;
   uint32_t generator_version = 0;
@@ -43,7 +56,12 @@ struct WorldInfo {
   glm::dvec3 bounds_min{0.0}, bounds_max{0.0}, spawn{0.0};
   ServerLimits limits;
   std::string world_name;
+  // Mesh encodings the server sends, raw among them (empty from an older server: raw).
+  std::vector<MeshEncoding> encodings{};
 };
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 struct HeldChunk {
   ChunkKey key;
@@ -72,12 +90,41 @@ struct Ping {
 
 using ClientMessage = std::variant<Hello, RegionRequest, Cancel, Ping>;
 
+// Immutable bytes shared without copying: a server's chunk messages point into its
+// cache. Reads as a const std::string (empty when null). Thread safety: as a
+// shared_ptr to const.
+class SharedBytes {
+ public:
+  SharedBytes() = default;
+  SharedBytes(std::string bytes)  // NOLINT: implicit, so that a string is bytes
+      : bytes_(std::make_shared<const std::string>(std::move(bytes))) {}
+  explicit SharedBytes(std::shared_ptr<const std::string> bytes) : bytes_(std::move(bytes)) {}
+
+  const std::string& str() const { return bytes_ ? *bytes_ : Empty(); }
+  operator const std::string&() const { return str(); }  // NOLINT: reads as a string
+  size_t size() const { return str().size(); }
+  const char* data() const { return str().data(); }
+  // The buffer itself (for writing without a copy); may be null.
+  const std::shared_ptr<const std::string>& shared() const { return bytes_; }
+  friend bool operator==(const SharedBytes& a, const SharedBytes& b) { return a.str() == b.str(); }
+  friend bool operator==(const SharedBytes& a, const std::string& b) { return a.str() == b; }
+  friend bool operator==(const SharedBytes& a, const char* b) { return a.str() == b; }
+
+ private:
+  static const std::string& Empty() {
+    static const std::string empty;
+    return empty;
+  }
+  std::shared_ptr<const std::string> bytes_;
+};
+
 struct ChunkData {
   uint32_t request_id = 0;
   ChunkKey key;
-  uint64_t hash = 0;
+  uint64_t hash = 0;  // of the canonical encoding (common/chunk/chunk_encoding.h)
   bool empty = false;
-  std::string mesh;  // canonical encoding (common/chunk/chunk_encoding.h)
+  SharedBytes mesh;  // the chunk in `encoding` (common/chunk/chunk_codec.h)
+  MeshEncoding encoding = MeshEncoding::kRaw;
 };
 
 struct RegionComplete {

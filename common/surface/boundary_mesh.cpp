@@ -2,11 +2,12 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cassert>
 #include <cstdlib>
-#include <tuple>
 
 #include <glm/common.hpp>
+#include <glm/vector_relational.hpp>
 
 #include "common/surface/corner_fans.h"
 #include "common/surface/crack_patch.h"
@@ -16,50 +17,100 @@ namespace {
 
 using TriangleKeys = std::array<SurfaceVertex, 3>;
 
-// Face corners sorted three ways, one per axis, so that the corners lying on any
-// axis-parallel lattice line come out as one sorted run.
+// The lattice points where some face has a corner, as a bitmap over their bounding box
+// (one bit per point; for a chunk and its margin about 41^3 bits, for a single model of
+// N^3 voxels (N + 1)^3 bits, the size of its own voxel grid): building it and asking a
+// point are O(1), so the edge search costs only the points of each edge.
 class CornerIndex {
  public:
-  explicit CornerIndex(std::vector<glm::ivec3> corners) {
-    for (int axis = 0; axis < 3; ++axis) {
-      by_axis_[axis] = corners;
-      std::sort(by_axis_[axis].begin(), by_axis_[axis].end(), Less{axis});
-      by_axis_[axis].erase(std::unique(by_axis_[axis].begin(), by_axis_[axis].end()),
-                           by_axis_[axis].end());
+  explicit CornerIndex(const std::vector<glm::ivec3>& corners) {
+    if (corners.empty()) return;
+    lo_ = hi_ = corners.front();
+    for (const glm::ivec3& p : corners) {
+      lo_ = glm::min(lo_, p);
+      hi_ = glm::max(hi_, p);
     }
+    dims_ = hi_ - lo_ + 1;
+    bits_.assign((static_cast<size_t>(dims_.x) * dims_.y * dims_.z + 63) / 64, 0);
+    for (const glm::ivec3& p : corners) {
+      const size_t i = Index(p);
+      bits_[i >> 6] |= uint64_t{1} << (i & 63);
+    }
+  }
+
+  bool Has(const glm::ivec3& p) const {
+    if (bits_.empty() || glm::any(glm::lessThan(p, lo_)) || glm::any(glm::greaterThan(p, hi_)))
+      return false;
+    const size_t i = Index(p);
+    return (bits_[i >> 6] >> (i & 63)) & 1;
   }
 
   // Coordinates along `axis` of the corners on the line through p parallel to `axis`,
   // strictly between lo and hi, ascending.
   void OnLine(const glm::ivec3& p, int axis, int lo, int hi, std::vector<int>* out) const {
     out->clear();
-    const std::vector<glm::ivec3>& v = by_axis_[axis];
-    glm::ivec3 first = p;
-    first[axis] = lo + 1;
-    for (auto it = std::lower_bound(v.begin(), v.end(), first, Less{axis}); it != v.end(); ++it) {
-      if ((*it)[(axis + 1) % 3] != p[(axis + 1) % 3] ||
-          (*it)[(axis + 2) % 3] != p[(axis + 2) % 3] || (*it)[axis] >= hi) {
-        break;
-      }
-      out->push_back((*it)[axis]);
+    glm::ivec3 q = p;
+    for (int c = lo + 1; c < hi; ++c) {
+      q[axis] = c;
+      if (Has(q)) out->push_back(c);
     }
   }
 
+  size_t points() const { return static_cast<size_t>(dims_.x) * dims_.y * dims_.z; }
+  // Index of a point of the box (precondition: inside it).
+  size_t Index(const glm::ivec3& p) const {
+    const glm::ivec3 d = p - lo_;
+    return static_cast<size_t>(d.x) +
+           static_cast<size_t>(dims_.x) *
+               (static_cast<size_t>(d.y) + static_cast<size_t>(dims_.y) * d.z);
+  }
+
  private:
-  struct Less {
-    int axis;
-    bool operator()(const glm::ivec3& a, const glm::ivec3& b) const {
-      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
-      return std::tie(a[u], a[v], a[axis]) < std::tie(b[u], b[v], b[axis]);
-    }
-  };
-  std::array<std::vector<glm::ivec3>, 3> by_axis_;
+  glm::ivec3 lo_{0}, hi_{0}, dims_{0};
+  std::vector<uint64_t> bits_;
 };
+
+// Sorts the pairs (keys[i], payload[i]) by key, stably; every key < 2^bits. LSD radix
+// sort, one histogram pass for all digits, then one scatter pass per digit of up to 13
+// bits: a few linear passes instead of a comparison sort.
+void RadixSortPairs(std::vector<uint64_t>* keys, std::vector<uint32_t>* payload, int bits) {
+  constexpr int kMaxDigit = 13;
+  const int passes = std::max(1, (bits + kMaxDigit - 1) / kMaxDigit);
+  const int digit = (bits + passes - 1) / passes;
+  const size_t buckets = size_t{1} << digit, mask = buckets - 1;
+  const size_t n = keys->size();
+  std::vector<uint32_t> count(buckets * passes, 0);
+  for (uint64_t k : *keys)
+    for (int d = 0; d < passes; ++d) ++count[d * buckets + ((k >> (d * digit)) & mask)];
+  std::vector<uint64_t> k2(n);
+  std::vector<uint32_t> p2(n);
+  for (int d = 0; d < passes; ++d) {
+    uint32_t* c = count.data() + d * buckets;
+    uint32_t sum = 0;
+    for (size_t b = 0; b < buckets; ++b) {
+      const uint32_t here = c[b];
+      c[b] = sum;
+      sum += here;
+    }
+    const int shift = d * digit;
+    for (size_t i = 0; i < n; ++i) {
+      const uint32_t at = c[((*keys)[i] >> shift) & mask]++;
+      k2[at] = (*keys)[i];
+      p2[at] = (*payload)[i];
+    }
+    keys->swap(k2);
+    payload->swap(p2);
+  }
+}
 
 class FaceMesher {
  public:
   FaceMesher(const Occupancy& occupancy, const CornerIndex* corners, BoundaryMeshStats* stats)
-      : occ_(occupancy), corners_(corners), stats_(stats) {}
+      : occ_(occupancy), corners_(corners), stats_(stats) {
+    // A lattice point is a corner of about four faces: remember its configuration over
+    // the corners' box (a chunk's is ~41^3 points; larger boxes compute every time).
+    if (corners->points() <= kMaxCachedPoints) config_.assign(corners->points(), -1);
+  }
 
   // The four corners of `f`, counter-clockwise seen from the air.
   static std::array<glm::ivec3, 4> Corners(const BoundaryFace& f) {
@@ -67,22 +118,25 @@ class FaceMesher {
     std::array<glm::ivec3, 4> out;
     for (int i = 0; i < 4; ++i) {
       const int k = f.normal_positive ? i : (4 - i) % 4;  // reversed for -axis normals
-      glm::ivec3 p(0);
-      p[f.axis] = f.plane;
-      p[(f.axis + 1) % 3] = f.u0 + kCcw[k][0] * f.size;
-      p[(f.axis + 2) % 3] = f.v0 + kCcw[k][1] * f.size;
-      out[i] = p;
+      // u = axis + 1, v = axis + 2 (mod 3), chosen without indexing a vector by a
+      // runtime axis (writing components through memory and reading the vector whole
+      // stalled store forwarding: this was the mesh's hottest line).
+      const int cu = f.u0 + kCcw[k][0] * f.size, cv = f.v0 + kCcw[k][1] * f.size;
+      const int a = f.axis;
+      out[i] =
+          glm::ivec3(a == 0 ? f.plane : (a == 1 ? cv : cu), a == 0 ? cu : (a == 1 ? f.plane : cv),
+                     a == 0 ? cv : (a == 1 ? cu : f.plane));
     }
     return out;
   }
 
   // The vertex of face `f` at lattice point q on its boundary: the fan of the unit face
   // of `f` whose corner q is (the quadrant of f at q).
-  SurfaceVertex VertexAt(const BoundaryFace& f, const glm::ivec3& q) const {
+  SurfaceVertex VertexAt(const BoundaryFace& f, const glm::ivec3& q) {
     const int u = (f.axis + 1) % 3, v = (f.axis + 2) % 3;
     const int ou = q[u] < f.u0 + f.size ? 1 : 0;
     const int ov = q[v] < f.v0 + f.size ? 1 : 0;
-    const int fan = CornerFan(occ_.CornerConfig(q), UnitFaceIndex(f.axis, ou, ov));
+    const int fan = CornerFan(Config(q), UnitFaceIndex(f.axis, ou, ov));
     assert(fan >= 0 && "face does not separate stone from air");
     return SurfaceVertex{q * 2, static_cast<uint8_t>(fan)};
   }
@@ -91,15 +145,14 @@ class FaceMesher {
     const std::array<glm::ivec3, 4> c = Corners(f);
     local_.clear();
     for (const glm::ivec3& p : c) local_.push_back(VertexAt(f, p));
-    std::array<std::vector<uint32_t>, 4> edge;
-    if (patch) {
-      for (int i = 0; i < 4; ++i) {
-        EdgePoints(f, c[i], c[(i + 1) % 4], &edge[i]);
-      }
+    std::array<std::vector<uint32_t>, 4>& edge = edge_;
+    for (int i = 0; i < 4; ++i) {
+      edge[i].clear();
+      if (patch) EdgePoints(f, c[i], c[(i + 1) % 4], &edge[i]);
     }
     tris_.clear();
-    SplitTriangle(0, 1, 2, edge[0], edge[1], {}, &tris_);
-    SplitTriangle(0, 2, 3, {}, edge[2], edge[3], &tris_);
+    SplitTriangle(0, 1, 2, edge[0], edge[1], none_, &tris_);
+    SplitTriangle(0, 2, 3, none_, edge[2], edge[3], &tris_);
     for (const Triangle& t : tris_) out->push_back({local_[t[0]], local_[t[1]], local_[t[2]]});
   }
 
@@ -163,6 +216,17 @@ class FaceMesher {
     return true;
   }
 
+  static constexpr size_t kMaxCachedPoints = size_t{1} << 21;
+
+  // Occupancy::CornerConfig(q), cached; q lies in the corners' box (a corner or a point
+  // of a face edge).
+  uint8_t Config(const glm::ivec3& q) {
+    if (config_.empty()) return occ_.CornerConfig(q);
+    int16_t& c = config_[corners_->Index(q)];
+    if (c < 0) c = occ_.CornerConfig(q);
+    return static_cast<uint8_t>(c);
+  }
+
   void Add(const SurfaceVertex& v, std::vector<uint32_t>* out) {
     out->push_back(static_cast<uint32_t>(local_.size()));
     local_.push_back(v);
@@ -174,6 +238,9 @@ class FaceMesher {
   BoundaryMeshStats* stats_;
   std::vector<SurfaceVertex> local_;
   std::vector<Triangle> tris_;
+  std::vector<int16_t> config_;                // per point of the corners' box, -1 until computed
+  std::array<std::vector<uint32_t>, 4> edge_;  // reused from face to face
+  const std::vector<uint32_t> none_;
 };
 
 }  // namespace
@@ -190,7 +257,7 @@ LatticeMesh BuildBoundaryMesh(const std::vector<BoundaryFace>& faces, const Occu
   for (const BoundaryFace& f : faces) {
     for (const glm::ivec3& p : FaceMesher::Corners(f)) corner_points.push_back(p);
   }
-  const CornerIndex corners(std::move(corner_points));
+  const CornerIndex corners(corner_points);
   FaceMesher mesher(occupancy, &corners, &local_stats);
 
   std::vector<TriangleKeys> keyed;
@@ -201,19 +268,63 @@ LatticeMesh BuildBoundaryMesh(const std::vector<BoundaryFace>& faces, const Occu
     if (triangle_face != nullptr) triangle_face->resize(keyed.size(), static_cast<uint32_t>(i));
   }
 
-  // Canonical numbering: vertices sorted by (key, copy).
+  // Canonical numbering: vertices sorted by (key, copy). Every key lies within the
+  // corners' bounding box (edge midpoints between two corners), so (key - 2 * lo, copy)
+  // packs into one integer whose order is that of SurfaceVertex: x, y, z, copy. The
+  // packed keys of all triangle corners are radix-sorted with their slots, which gives
+  // the unique vertices in order and every slot's index in one pass.
   LatticeMesh mesh;
-  mesh.vertices.reserve(keyed.size());
-  for (const TriangleKeys& t : keyed) mesh.vertices.insert(mesh.vertices.end(), t.begin(), t.end());
-  std::sort(mesh.vertices.begin(), mesh.vertices.end());
-  mesh.vertices.erase(std::unique(mesh.vertices.begin(), mesh.vertices.end()), mesh.vertices.end());
-  auto index_of = [&](const SurfaceVertex& v) {
-    return static_cast<uint32_t>(std::lower_bound(mesh.vertices.begin(), mesh.vertices.end(), v) -
-                                 mesh.vertices.begin());
+  glm::ivec3 lo2(0), hi2(0);
+  if (!corner_points.empty()) {
+    lo2 = hi2 = corner_points.front();
+    for (const glm::ivec3& p : corner_points) {
+      lo2 = glm::min(lo2, p);
+      hi2 = glm::max(hi2, p);
+    }
+    lo2 *= 2;
+    hi2 *= 2;
+  }
+  constexpr int kCopyBits = 5;  // copies < 32 (fans < 12, midpoints 16..19)
+  const glm::ivec3 span = hi2 - lo2;
+  const int coord_bits = std::max(
+      1,
+      static_cast<int>(std::bit_width(static_cast<unsigned>(std::max({span.x, span.y, span.z})))));
+  assert(3 * coord_bits + kCopyBits <= 64);
+  const uint64_t coord_mask = (uint64_t{1} << coord_bits) - 1;
+  const auto pack = [&](const SurfaceVertex& v) {
+    const glm::ivec3 d = v.key2 - lo2;
+    assert(d.x >= 0 && d.y >= 0 && d.z >= 0 && d.x <= span.x && d.y <= span.y && d.z <= span.z);
+    assert(v.copy < (1 << kCopyBits));
+    return (((static_cast<uint64_t>(d.x) << coord_bits | static_cast<uint64_t>(d.y)) << coord_bits |
+             static_cast<uint64_t>(d.z))
+            << kCopyBits) |
+           v.copy;
   };
-  mesh.triangles.reserve(keyed.size());
-  for (const TriangleKeys& t : keyed) {
-    mesh.triangles.push_back({index_of(t[0]), index_of(t[1]), index_of(t[2])});
+  std::vector<uint64_t> packed;
+  std::vector<uint32_t> slots;
+  packed.reserve(3 * keyed.size());
+  slots.reserve(3 * keyed.size());
+  for (const TriangleKeys& t : keyed)
+    for (const SurfaceVertex& v : t) {
+      slots.push_back(static_cast<uint32_t>(packed.size()));
+      packed.push_back(pack(v));
+    }
+  RadixSortPairs(&packed, &slots, 3 * coord_bits + kCopyBits);
+  std::vector<uint32_t> index(packed.size());
+  for (size_t j = 0; j < packed.size(); ++j) {
+    if (j == 0 || packed[j] != packed[j - 1]) {
+      const uint64_t k = packed[j];
+      const glm::ivec3 d(static_cast<int>((k >> (kCopyBits + 2 * coord_bits)) & coord_mask),
+                         static_cast<int>((k >> (kCopyBits + coord_bits)) & coord_mask),
+                         static_cast<int>((k >> kCopyBits) & coord_mask));
+      mesh.vertices.push_back(
+          SurfaceVertex{d + lo2, static_cast<uint8_t>(k & ((1u << kCopyBits) - 1))});
+    }
+    index[slots[j]] = static_cast<uint32_t>(mesh.vertices.size() - 1);
+  }
+  mesh.triangles.resize(keyed.size());
+  for (size_t t = 0; t < keyed.size(); ++t) {
+    mesh.triangles[t] = {index[3 * t], index[3 * t + 1], index[3 * t + 2]};
   }
   if (stats != nullptr) *stats = local_stats;
   return mesh;

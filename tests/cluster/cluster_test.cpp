@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -23,6 +24,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/client/http_get.h"
 #include "tests/client/server_process.h"
 
 namespace cave::test {
@@ -68,16 +70,18 @@ class Cluster {
     if (haproxy_pid_ > 0 && Runs(haproxy_pid_, "haproxy")) ::kill(haproxy_pid_, SIGKILL);
   }
 
-  // Starts the script with `replicas` replicas and waits (bounded) for `balancer on`.
-  bool Start(int replicas, std::string* error) {
-    const std::vector<std::string> argv = {"/bin/bash",    CAVE_CLUSTER_SCRIPT,
-                                           "--replicas",   std::to_string(replicas),
-                                           "--port",       "0",
-                                           "--threads",    "1",
-                                           "--cache-mb",   "64",
-                                           "--server-bin", CAVE_SERVER_BIN,
-                                           "--client-bin", CAVE_CLIENT_BIN,
-                                           "--workdir",    TestFile("cluster")};
+  // Starts the script with `replicas` replicas (and `extra` flags) and waits (bounded)
+  // for `balancer on`.
+  bool Start(int replicas, std::string* error, const std::vector<std::string>& extra = {}) {
+    std::vector<std::string> argv = {"/bin/bash",    CAVE_CLUSTER_SCRIPT,
+                                     "--replicas",   std::to_string(replicas),
+                                     "--port",       "0",
+                                     "--threads",    "1",
+                                     "--cache-mb",   "64",
+                                     "--server-bin", CAVE_SERVER_BIN,
+                                     "--client-bin", CAVE_CLIENT_BIN,
+                                     "--workdir",    TestFile("cluster")};
+    argv.insert(argv.end(), extra.begin(), extra.end());
     stderr_path_ = TestFile("cluster.err");
     if (!script_.Start(argv, stderr_path_, error)) return false;
     running_ = true;
@@ -97,6 +101,9 @@ class Cluster {
         replicas_.push_back({static_cast<pid_t>(pid), static_cast<uint16_t>(port)});
       } else if (std::sscanf(line->c_str(), "haproxy pid %d", &pid) == 1) {
         haproxy_pid_ = pid;
+      } else if (std::sscanf(line->c_str(), "prometheus pid %d on 127.0.0.1:%d", &pid, &port) ==
+                 2) {
+        prometheus_port_ = static_cast<uint16_t>(port);
       } else if (std::sscanf(line->c_str(), "balancer on 127.0.0.1:%d", &port) == 1) {
         balancer_port_ = static_cast<uint16_t>(port);
         return replicas_.size() == static_cast<size_t>(replicas) && haproxy_pid_ > 0;
@@ -141,6 +148,8 @@ class Cluster {
   }
 
   std::string balancer() const { return "127.0.0.1:" + std::to_string(balancer_port_); }
+  // The port of the script's Prometheus (0 without --prometheus).
+  uint16_t prometheus_port() const { return prometheus_port_; }
   const std::vector<Replica>& replicas() const { return replicas_; }
   std::string Address(size_t i) const {
     return "127.0.0.1:" + std::to_string(replicas_.at(i).port);
@@ -163,11 +172,12 @@ class Cluster {
   std::vector<Replica> replicas_;
   pid_t haproxy_pid_ = -1;
   uint16_t balancer_port_ = 0;
+  uint16_t prometheus_port_ = 0;
 };
 
 // A box around spawn, spawn + (shift_x, 0, 0) ± (half_xz, 8, half_xz) m, as --box
 // arguments. Half sizes of 16 m meet 18 chunks of the default world, 32 m meet 50.
-std::vector<std::string> BoxAroundSpawn(double shift_x, double half_xz = 16) {
+std::vector<std::string> BoxAroundSpawn(double shift_x, double half_xz = 16, double half_y = 8) {
   const ProgramResult info =
       RunProgram({CAVE_CLIENT_BIN, "info"}, milliseconds(20000), TestFile("info.err"));
   const nlohmann::json j = nlohmann::json::parse(info.out, nullptr, false);
@@ -177,10 +187,10 @@ std::vector<std::string> BoxAroundSpawn(double shift_x, double half_xz = 16) {
                z = j["spawn"][2].get<double>();
   return {"--box",
           std::to_string(x - half_xz),
-          std::to_string(y - 8),
+          std::to_string(y - half_y),
           std::to_string(z - half_xz),
           std::to_string(x + half_xz),
-          std::to_string(y + 8),
+          std::to_string(y + half_y),
           std::to_string(z + half_xz)};
 }
 
@@ -301,12 +311,14 @@ TEST_F(ClusterTest, FetchesSurviveAKilledReplicaAndSigtermDrains) {
   Cluster cluster;
   std::string error;
   ASSERT_TRUE(cluster.Start(3, &error)) << error << cluster.Transcript();
-  // 50 chunks: cold, about 2 s for a one-worker replica, so a kill after 300 ms is
-  // mid-stream.
-  const std::vector<std::string> box = BoxAroundSpawn(0, 32);
+  // About 21 x 2 x 21 chunks around spawn, inside the world (the server clips at its
+  // edge, offline generate does not): cold, about half a second of streaming for a
+  // one-worker replica, and the kill comes as soon as every fetch has its WorldInfo, so
+  // it lands mid-stream however fast generation is.
+  const std::vector<std::string> box = BoxAroundSpawn(0, 160, 12);
   ASSERT_FALSE(box.empty());
   const nlohmann::json reference = GenerateHashes(box);
-  ASSERT_TRUE(reference.is_object() && reference.size() == 50u) << reference.size();
+  ASSERT_TRUE(reference.is_object() && reference.size() > 600u) << reference.size();
 
   // Three concurrent cold fetches (leastconn: one per replica), and replica 3 killed
   // while they stream. Its fetch is cut; retried with backoff, every fetch must end with
@@ -315,11 +327,15 @@ TEST_F(ClusterTest, FetchesSurviveAKilledReplicaAndSigtermDrains) {
   for (int i = 0; i < 3; ++i) {
     fetches.push_back(std::make_unique<ChildProcess>());
     const std::string name = "during_kill." + std::to_string(i);
-    ASSERT_TRUE(fetches.back()->Start(FetchArgv(cluster.balancer(), box, TestFile(name + ".json")),
-                                      TestFile(name + ".err"), &error))
-        << error;
+    // Not quiet: fetch prints its "fetch: ... world" line once it has the WorldInfo.
+    std::vector<std::string> argv = FetchArgv(cluster.balancer(), box, TestFile(name + ".json"));
+    argv.pop_back();  // --quiet
+    ASSERT_TRUE(fetches.back()->Start(argv, TestFile(name + ".err"), &error)) << error;
   }
-  std::this_thread::sleep_for(milliseconds(300));
+  for (auto& f : fetches) {
+    const std::optional<std::string> line = f->ReadLine(milliseconds(20000));
+    ASSERT_TRUE(line && line->rfind("fetch: ", 0) == 0) << line.value_or("(none)");
+  }
   ::kill(cluster.replicas()[2].pid, SIGKILL);
   nlohmann::json killed_stats;
   EXPECT_EQ(cluster.WaitReplicaExit(2, &killed_stats, milliseconds(10000)), 128 + SIGKILL)
@@ -445,6 +461,52 @@ TEST_F(ClusterTest, ReplayAndALoadRunWithAKilledReplicaThroughTheBalancer) {
   EXPECT_EQ(report.value("connections_held", -1), 12);
   EXPECT_GT(report.value("chunks", 0), 0);
   EXPECT_TRUE(cluster.Stop().has_value());
+}
+
+}  // namespace
+}  // namespace cave::test
+
+namespace cave::test {
+namespace {
+
+// The value of a one-series instant query on the Prometheus at `port`, NaN if there is
+// no such answer (yet).
+double PrometheusValue(uint16_t port, const std::string& promql) {
+  const HttpResponse r = HttpGet(port, "/api/v1/query?query=" + UrlEncode(promql));
+  const nlohmann::json j = nlohmann::json::parse(r.body, nullptr, false);
+  if (r.status != 200 || !j.is_object() || j["data"]["result"].size() != 1) return std::nan("");
+  return std::stod(j["data"]["result"][0]["value"][1].get<std::string>());
+}
+
+TEST_F(ClusterTest, LocalPrometheusScrapesEveryReplica) {
+  ASSERT_TRUE(OnPath("prometheus")) << "prometheus is not installed (scripts/install-deps.sh)";
+  Cluster cluster;
+  std::string error;
+  ASSERT_TRUE(cluster.Start(2, &error, {"--prometheus"})) << error << cluster.Transcript();
+  ASSERT_NE(cluster.prometheus_port(), 0) << cluster.Transcript();
+  const std::string stats = TestFile("fetch.json");
+  std::vector<std::string> fetch = {CAVE_CLIENT_BIN, "fetch", "--server", cluster.balancer()};
+  const std::vector<std::string> box = BoxAroundSpawn(0, 8);
+  fetch.insert(fetch.end(), box.begin(), box.end());
+  fetch.insert(fetch.end(), {"--stats", stats, "--quiet"});
+  const ProgramResult f = RunProgram(fetch, milliseconds(60000), TestFile("fetch.err"));
+  ASSERT_EQ(f.exit_code, 0) << f.err;
+  const double chunks =
+      nlohmann::json::parse(ReadFile(stats), nullptr, false).value("chunks", -1.0);
+  ASSERT_GT(chunks, 0);
+
+  // Both replicas up, and the chunks the fetch got are the ones the replicas counted.
+  double up = 0, sent = 0;
+  const auto deadline = Clock::now() + milliseconds(30000);
+  while (Clock::now() < deadline) {
+    up = PrometheusValue(cluster.prometheus_port(), "count(up{job=\"cave\"} == 1)");
+    sent = PrometheusValue(cluster.prometheus_port(), "sum(cave_chunks_sent_total{job=\"cave\"})");
+    if (up == 2 && sent == chunks) break;
+    std::this_thread::sleep_for(milliseconds(200));
+  }
+  EXPECT_EQ(up, 2) << cluster.Transcript();
+  EXPECT_EQ(sent, chunks);
+  EXPECT_EQ(cluster.Stop(), 0) << cluster.Transcript();
 }
 
 }  // namespace
