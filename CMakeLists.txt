@@ -58,6 +58,10 @@ add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/cave_layers.stamp
   COMMENT "Checking the layer rules (cmake/layers.cmake)")
 add_custom_target(cave_layers ALL DEPENDS ${CMAKE_BINARY_DIR}/cave_layers.stamp)
 
+# Where client/web's bundle (the browser viewer) is built; cave-server serves it by
+# default.
+set(CAVE_WEB_ROOT ${CMAKE_BINARY_DIR}/web)
+
 add_subdirectory(common)
 add_subdirectory(proto)
 add_subdirectory(server)

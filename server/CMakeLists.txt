@@ -22,4 +22,5 @@ target_compile_definitions(cave_server_lib PRIVATE CAVE_VERSION="${PROJECT_VERSI
 
 add_executable(cave-server main.cpp)
 target_link_libraries(cave-server PRIVATE cave_server_lib)
-target_compile_definitions(cave-server PRIVATE CAVE_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(cave-server PRIVATE CAVE_VERSION="${PROJECT_VERSION}"
+  CAVE_DEFAULT_WEB_ROOT="${CAVE_WEB_ROOT}")

@@ -1,8 +1,10 @@
 #include "server/http_listener.h"
 
 #include <cstring>
+#include <filesystem>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 #include <civetweb.h>
 #include <spdlog/spdlog.h>
@@ -10,9 +12,12 @@
 namespace cave {
 namespace {
 
-// Two threads: Prometheus scrapes one connection at a time and probes are seconds
-// apart, so two keep a slow scrape from delaying a probe without idle threads.
-constexpr const char* kThreads = "2";
+// Two threads for requests: Prometheus scrapes one connection at a time and probes are
+// seconds apart, so two keep a slow scrape from delaying a probe without idle threads.
+// Each WebSocket connection holds one more for its life (websocket_endpoint.h).
+constexpr size_t kRequestThreads = 2;
+// civetweb's WebSocket loop wakes this often to notice a connection we closed.
+constexpr const char* kWebSocketPollMs = "500";
 // A client that does not send its request within this time is dropped.
 constexpr const char* kRequestTimeoutMs = "5000";
 
@@ -47,13 +52,21 @@ bool HttpListener::Start(const std::string& host, uint16_t port, std::string* er
     return false;
   }
   const std::string ports = host + ":" + std::to_string(port);
-  const char* options[] = {
-      "listening_ports", ports.c_str(),       "num_threads", kThreads, "request_timeout_ms",
-      kRequestTimeoutMs, "enable_keep_alive", "no",          nullptr};
+  const std::string threads =
+      std::to_string(kRequestThreads + (routes_.open_websocket ? kMaxWebSocketConnections : 0));
+  std::vector<const char*> options = {"listening_ports",     ports.c_str(),
+                                      "num_threads",         threads.c_str(),
+                                      "request_timeout_ms",  kRequestTimeoutMs,
+                                      "enable_keep_alive",   "no",
+                                      "static_file_max_age", "0"};
+  if (routes_.open_websocket) {
+    options.insert(options.end(), {"websocket_timeout_ms", kWebSocketPollMs});
+  }
+  options.push_back(nullptr);
   mg_callbacks callbacks;
   std::memset(&callbacks, 0, sizeof callbacks);
   callbacks.log_message = LogMessage;
-  mg_init_data init{&callbacks, this, options};
+  mg_init_data init{&callbacks, this, options.data()};
   char text[256] = "";
   unsigned code = 0;
   mg_error_data error_data{&code, text, sizeof text};
@@ -70,6 +83,11 @@ bool HttpListener::Start(const std::string& host, uint16_t port, std::string* er
   }
   port_ = static_cast<uint16_t>(bound[0].port);
   mg_set_request_handler(context_, "/", &HttpListener::Handle, this);
+  if (routes_.open_websocket) {
+    websocket_ =
+        std::make_unique<WebSocketEndpoint>(routes_.open_websocket, kMaxWebSocketConnections);
+    websocket_->Attach(context_, "/ws");
+  }
   return true;
 }
 
@@ -90,8 +108,11 @@ int HttpListener::Answer(mg_connection* conn) {
   const bool head = method == "HEAD";
   const char* text = "text/plain; charset=utf-8";
   if (path != "/metrics" && path != "/healthz" && path != "/readyz") {
-    Reply(conn, 404, "Not Found", text, "not found\n", head);
-    return 404;
+    if (routes_.web_root.empty() || (method != "GET" && !head)) {
+      Reply(conn, 404, "Not Found", text, "not found\n", head);
+      return 404;
+    }
+    return ServeFile(conn, path, head);
   }
   if (method != "GET" && !head) {
     Reply(conn, 405, "Method Not Allowed", text, "use GET\n", false, "Allow: GET, HEAD\r\n");
@@ -107,6 +128,34 @@ int HttpListener::Answer(mg_connection* conn) {
     return 503;
   }
   Reply(conn, 200, "OK", text, path == "/healthz" ? "ok\n" : "ready\n", head);
+  return 200;
+}
+
+int HttpListener::ServeFile(mg_connection* conn, std::string_view path, bool head) {
+  const char* text = "text/plain; charset=utf-8";
+  // Names of the built viewer only: letters, digits, '.', '-', '_' and '/', no "..".
+  const bool plain = path.size() < 256 && path.front() == '/' &&
+                     path.find("..") == std::string_view::npos &&
+                     path.find_first_not_of(
+                         "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                         "0123456789._-/") == std::string_view::npos;
+  std::error_code ec;
+  const std::filesystem::path file =
+      std::filesystem::path(routes_.web_root) / (path == "/" ? "index.html" : path.substr(1));
+  if (!plain || !std::filesystem::is_regular_file(file, ec)) {
+    Reply(conn, 404, "Not Found", text, "not found\n", head);
+    return 404;
+  }
+  const std::string name = file.string();
+  if (head) {
+    const auto size = std::filesystem::file_size(file, ec);
+    mg_printf(conn, "HTTP/1.1 200 OK\r\nContent-Length: %llu\r\nConnection: close\r\n\r\n",
+              static_cast<unsigned long long>(ec ? 0 : size));
+  } else {
+    // civetweb sends the file with its Content-Type (by extension), Content-Length and
+    // Last-Modified; static_file_max_age 0 so that a rebuilt viewer is picked up at once.
+    mg_send_mime_file(conn, name.c_str(), nullptr);
+  }
   return 200;
 }
 

@@ -14,8 +14,13 @@
 //              (liveness: the server's event loop still turns);
 //  - /readyz:  200 "ready" if `not_ready()` is empty, else 503 with that reason
 //              (startup, draining after SIGTERM: readiness).
+//  - /ws:      a WebSocket upgrade, if `open_websocket` is set: the cave protocol for
+//              browsers (protocol.proto, Transport; websocket_endpoint.h);
+//  - any other path, if `web_root` is set: the file of that name under web_root
+//              ("/" is index.html), or 404. Only regular files below web_root are
+//              served (no "..", no directory listings, nothing executed).
 // Responses carry Content-Length and close the connection (no keep-alive: scrapes and
-// probes are seconds apart).
+// probes are seconds apart, and the viewer is two files).
 //
 // Thread safety: Start and Stop from one thread; the route callbacks run on civetweb's
 // threads, concurrently, until Stop returns.
@@ -23,7 +28,11 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
+#include <string_view>
+
+#include "server/websocket_endpoint.h"
 
 struct mg_context;
 struct mg_connection;
@@ -36,7 +45,12 @@ class HttpListener {
     std::function<std::string()> metrics;    // the exposition text
     std::function<std::string()> not_ready;  // empty when ready
     std::function<std::string()> not_alive;  // empty when alive
+    std::string web_root;                    // static files; empty: none
+    WebSocketEndpoint::Open open_websocket;  // /ws sessions; null: no /ws
   };
+
+  // WebSocket connections served at once (each holds one of civetweb's threads).
+  static constexpr size_t kMaxWebSocketConnections = 64;
 
   explicit HttpListener(Routes routes);
   // Stop().
@@ -58,8 +72,11 @@ class HttpListener {
  private:
   static int Handle(mg_connection* conn, void* self);
   int Answer(mg_connection* conn);
+  // Sends the file under web_root named by `path`, or 404; returns the status.
+  int ServeFile(mg_connection* conn, std::string_view path, bool head);
 
   const Routes routes_;
+  std::unique_ptr<WebSocketEndpoint> websocket_;
   mg_context* context_ = nullptr;
   uint16_t port_ = 0;
 };

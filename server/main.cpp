@@ -3,13 +3,14 @@
 //
 //   cave-server [--world default|FILE] [--host 127.0.0.1] [--port 7777] [--threads N]
 //               [--cache-mb M] [--config FILE] [--log-level LEVEL] [--log-format text|json]
-//               [--http-port N] [--http-host 127.0.0.1]
+//               [--http-port N] [--http-host 127.0.0.1] [--web-root DIR]
 //
 // Prints `listening on HOST:PORT` (the real port for --port 0) once it accepts, then
 // `http on HOST:PORT` if --http-port was given (server/http_listener.h: /metrics,
-// /healthz, /readyz), and on SIGINT/SIGTERM shuts down gracefully (the HTTP listener
-// stays up, /readyz 503, until the drain is over) and prints `stats {JSON}`
-// (server_stats.h), all on stdout; logs go to stderr (server/structured_log.h). Exit
+// /healthz, /readyz, the protocol over WebSocket at /ws and the browser viewer at /,
+// from --web-root, by default the build's bundle of client/web), and on SIGINT/SIGTERM shuts down
+// gracefully (the HTTP listener stays up, /readyz 503, until the drain is over) and prints `stats
+// {JSON}` (server_stats.h), all on stdout; logs go to stderr (server/structured_log.h). Exit
 // status: 0 after a shutdown, 2 for bad arguments, a bad config or a bad world, 1 if
 // it cannot listen.
 #include <charconv>
@@ -46,6 +47,9 @@ void PrintUsage() {
       "  --http-port N         serve /metrics, /healthz, /readyz over HTTP; 0 for any\n"
       "                        free port (off unless given)\n"
       "  --http-host ADDRESS   address of the HTTP listener (127.0.0.1)\n"
+      "  --web-root DIR        the files the HTTP listener serves at / (the viewer;\n"
+      "                        default: the build's bundle, " CAVE_DEFAULT_WEB_ROOT
+      ")\n"
       "Runs until SIGINT or SIGTERM.");
 }
 
@@ -72,7 +76,7 @@ int main(int argc, char** argv) {
                                                               {"--cache-mb", "cache_mb"}};
   std::vector<std::pair<std::string, std::string>> overrides;
   std::string world_name = "default", config_path, log_level = "info", log_format = "text";
-  std::string http_host = "127.0.0.1", http_port;
+  std::string http_host = "127.0.0.1", http_port, web_root = CAVE_DEFAULT_WEB_ROOT;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--help" || arg == "-h") {
@@ -104,6 +108,8 @@ int main(int argc, char** argv) {
       http_port = value;
     } else if (arg == "--http-host") {
       http_host = value;
+    } else if (arg == "--web-root") {
+      web_root = value;
     } else if (!known) {
       return Fail("unknown argument '" + arg + "' (see --help)");
     }
@@ -148,7 +154,8 @@ int main(int argc, char** argv) {
   if (!http_port.empty()) {
     http = std::make_unique<cave::HttpListener>(cave::HttpListener::Routes{
         [&server] { return server.MetricsText(); }, [&server] { return server.NotReady(); },
-        [&server] { return server.NotAlive(); }});
+        [&server] { return server.NotAlive(); }, web_root,
+        [&server](cave::WebSocketLink* link) { return server.OpenWebSocket(link); }});
     if (!http->Start(http_host, static_cast<uint16_t>(http_port_number), &error)) {
       std::fprintf(stderr, "cave-server: %s\n", error.c_str());
       return 1;

@@ -21,8 +21,10 @@ const kMaxDelayMs = 8000;
 
 export class Connection {
   // `handlers`: {onState(state, detail), onMessage(ServerMessage), onBytes(n)}.
-  constructor(url, protocol, handlers) {
+  // `encodings`: the mesh encodings offered in Hello, preferred first.
+  constructor(url, protocol, handlers, encodings) {
     this.url = url;
+    this.encodings = encodings;
     this.protocol = protocol;
     this.handlers = handlers;
     this.socket = null;
@@ -48,7 +50,8 @@ export class Connection {
     socket.binaryType = "arraybuffer";
     this.socket = socket;
     socket.onopen = () => {
-      this.send({ hello: { protocol_version: kProtocolVersion, client_name: "cave-viewer" } });
+      this.send({ hello: { protocol_version: kProtocolVersion, client_name: "cave-viewer",
+                           encodings: this.encodings } });
     };
     socket.onmessage = (event) => this.#onFrame(event.data);
     socket.onclose = (event) => {

@@ -23,10 +23,11 @@ export class Hud {
   update() {
     const s = this.status;
     const mb = (s.bytesReceived / 1e6).toFixed(1);
+    const packed = s.chunksMeshopt ? ` (meshopt, ${(s.canonicalBytes / Math.max(1, s.meshBytes)).toFixed(1)}x)` : "";
     const latency = s.lastRegionLatencyMs === null ? "-" : `${s.lastRegionLatencyMs} ms`;
     this.panel.textContent =
       `chunks ${s.chunksHeld} held · ${s.chunksReceived} received · ${s.chunksHashChecked} hash-checked · ${s.chunksWelded} welded\n` +
-      `triangles ${(s.triangles / 1000).toFixed(0)}k · received ${mb} MB · last region ${latency} · ${s.fps.toFixed(0)} fps · ${s.mode}\n` +
+      `triangles ${(s.triangles / 1000).toFixed(0)}k · received ${mb} MB${packed} · last region ${latency} · ${s.fps.toFixed(0)} fps · ${s.mode}\n` +
       `WASD move · drag to look (double-click locks) · Q/E down/up · Shift run · O orbit`;
     if (this.transient && performance.now() > this.transient.until) { this.transient = null; this.#showBanner(); }
   }

@@ -1,12 +1,14 @@
 // The cave viewer: connects to cave-server's /ws, streams the chunks around the camera
 // and draws them. URL parameters: ws (the WebSocket URL; default the page's own host's
 // /ws), radius (metres of the requested sphere, default 40), mode (walk or orbit),
-// pos=x,y,z and yaw (radians) to start somewhere else than the spawn.
+// pos=x,y,z and yaw (radians) to start somewhere else than the spawn, encoding=canonical
+// to refuse the compressed mesh encoding (default: meshopt preferred).
 //
 // window.caveStatus is the page's state for people and tests (see `status` below);
 // window.caveViewer offers setPose(position, yaw, pitch) and setMode(mode).
 import { CameraControls } from "./controls.js";
 import { initChunkHash } from "./chunk_hash.js";
+import { meshoptReady } from "./chunk_meshopt.js";
 import { Connection } from "./connection.js";
 import { Hud } from "./hud.js";
 import { protocol } from "./protocol.js";
@@ -16,6 +18,9 @@ import { Streamer } from "./streamer.js";
 const params = new URLSearchParams(location.search);
 const wsUrl = params.get("ws") ?? `${location.protocol === "https:" ? "wss" : "ws"}://${location.host}/ws`;
 const radius = Math.max(8, Math.min(200, Number(params.get("radius")) || 40));
+const E = protocol.MeshEncoding;
+const encodings = params.get("encoding") === "canonical" ? [E.MESH_ENCODING_CANONICAL]
+  : [E.MESH_ENCODING_MESHOPT, E.MESH_ENCODING_CANONICAL];
 
 const status = {
   state: "starting",          // connecting, open, unreachable, incompatible, closed
@@ -24,7 +29,10 @@ const status = {
   url: wsUrl,
   connects: 0,                // times WorldInfo arrived
   chunksReceived: 0,          // Chunk messages
-  chunksHashChecked: 0,       // ... whose hash matched their bytes
+  chunksHashChecked: 0,       // ... whose hash matched their (decoded) canonical bytes
+  chunksMeshopt: 0,           // ... that came in the meshopt encoding
+  meshBytes: 0,               // Chunk.mesh bytes as received
+  canonicalBytes: 0,          // ... and decoded to the canonical encoding
   hashMismatches: 0,
   decodeErrors: 0,            // unknown encoding, malformed bytes, wrong key
   chunksHeld: 0,
@@ -75,7 +83,7 @@ const connection = new Connection(wsUrl, protocol, {
     }
   },
   onMessage(m) { streamer.onMessage(m); },
-});
+}, encodings);
 streamer = new Streamer(protocol, connection, scene, status, (text, sticky) => hud.problem(text, sticky), { radius });
 
 function placeCamera(world) {
@@ -131,6 +139,6 @@ window.caveViewer = {
 };
 window.addEventListener("resize", () => scene.resize());
 
-await initChunkHash();
+await Promise.all([initChunkHash(), meshoptReady]);
 connection.start();
 requestAnimationFrame(frame);

@@ -1,14 +1,16 @@
 // Which chunks the page holds and asks for: a sphere around the camera, re-requested
 // as the camera moves with the held chunks listed (the server skips those whose hash
 // still matches), far chunks unloaded. Every chunk is checked before it is shown: its
-// hash against XXH3-64 of its bytes, its encoding decoded with every size and index
-// checked, its key against the key in its bytes.
+// encoding decoded (meshopt to canonical bytes first) with every size and index
+// checked, its hash against XXH3-64 of the canonical bytes, its key against the key in
+// its bytes.
 //
 // Status (the `status` object, exposed as window.caveStatus) counts what happened;
 // nothing here throws on bad server data: it is counted, reported through onProblem,
 // and the chunk is dropped.
 import { decodeCanonical, decodeOctahedral } from "./chunk_codec.js";
 import { chunkHash } from "./chunk_hash.js";
+import { meshoptToCanonical } from "./chunk_meshopt.js";
 import { hashOf, longOf } from "./protocol_types.js";
 import { WeldIndex } from "./weld.js";
 
@@ -103,12 +105,24 @@ export class Streamer {
     const st = this.status;
     ++st.chunksReceived;
     const where = `chunk (${c.key?.x}, ${c.key?.y}, ${c.key?.z})`;
-    if (c.encoding !== this.protocol.MeshEncoding.MESH_ENCODING_CANONICAL) {
+    const E = this.protocol.MeshEncoding;
+    let canonical = c.mesh;
+    if (c.encoding === E.MESH_ENCODING_MESHOPT) {
+      try {
+        canonical = meshoptToCanonical(c.mesh);
+      } catch (e) {
+        ++st.decodeErrors;
+        return this.onProblem(`${where}: ${e.message}; chunk dropped`, true);
+      }
+      ++st.chunksMeshopt;
+    } else if (c.encoding !== E.MESH_ENCODING_CANONICAL) {
       ++st.decodeErrors;
       return this.onProblem(`${where}: unknown mesh encoding ${c.encoding}; chunk dropped`, true);
     }
+    st.meshBytes += c.mesh.length;
+    st.canonicalBytes += canonical.length;
     const expected = hashOf(c.hash);
-    const actual = chunkHash(c.mesh);
+    const actual = chunkHash(canonical);
     if (actual !== expected) {
       ++st.hashMismatches;
       return this.onProblem(`${where}: hash mismatch (sent ${expected.toString(16)}, bytes hash to ` +
@@ -117,7 +131,7 @@ export class Streamer {
     ++st.chunksHashChecked;
     let mesh;
     try {
-      mesh = decodeCanonical(c.mesh);
+      mesh = decodeCanonical(canonical);
       if (mesh.key.x !== c.key.x || mesh.key.y !== c.key.y || mesh.key.z !== c.key.z) throw new Error("key differs from the chunk's");
       if (mesh.chunkSize !== this.world.chunk_size) throw new Error("chunk size differs from the world's");
     } catch (e) {

@@ -1,6 +1,7 @@
 # The browser viewer's tests, run by node's own test runner (node --test) from
-# client/web/node_modules: the chunk decoder alone; the page's XXH3 and weld check
-# against chunks from a real cave-server; the page end to end in headless Chromium
+# client/web/node_modules: the chunk decoder alone; the page's XXH3, meshopt decoder and
+# weld check against chunks from a real cave-server; cave-server's /ws from a plain
+# WebSocket client; the page end to end in headless Chromium
 # (Debian's /usr/bin/chromium through puppeteer-core). Included from
 # tests/CMakeLists.txt; absent when the viewer is not built (no Node.js).
 if(NOT CAVE_WEB_BUILT)
@@ -20,6 +21,8 @@ endfunction()
 cave_web_test(viewer_chunk_codec chunk_codec_test.mjs unit 60)
 cave_web_test(viewer_chunk_hash chunk_hash_test.mjs integration 120)
 cave_web_test(viewer_weld weld_test.mjs integration 120)
+cave_web_test(viewer_chunk_meshopt chunk_meshopt_test.mjs integration 120)
+cave_web_test(viewer_websocket websocket_endpoint_test.mjs integration 120)
 cave_web_test(viewer_e2e viewer_e2e_test.mjs "integration;browser" 600)
 # Chromium renders in software on both cores: run it alone.
 set_tests_properties(viewer_e2e PROPERTIES RUN_SERIAL TRUE)

@@ -114,12 +114,12 @@ export async function connectTcp(port, timeoutMs = 30000) {
   };
 }
 
-// Hello, then one sphere request around the world's spawn; resolves to
-// {world, chunks: [Chunk], complete}.
-export async function fetchAroundSpawn(port, radius) {
+// Hello (offering `encodings`, default none: canonical), then one sphere request around
+// the world's spawn; resolves to {world, chunks: [Chunk], complete}.
+export async function fetchAroundSpawn(port, radius, encodings = []) {
   const c = await connectTcp(port);
   try {
-    c.send({ hello: { protocol_version: 1, client_name: "viewer-test" } });
+    c.send({ hello: { protocol_version: 1, client_name: "viewer-test", encodings } });
     const { world_info: world } = await c.next();
     c.send({ region: { request_id: 1, sphere: { centre: world.spawn, radius } } });
     const chunks = [];

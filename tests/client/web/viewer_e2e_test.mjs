@@ -1,5 +1,5 @@
-// The viewer end to end: cave-server, the built page (CAVE_WEB_ROOT) and headless
-// Chromium. The page must stream the spawn region, check every chunk's hash, weld the
+// The viewer end to end: cave-server serving the built page (CAVE_WEB_ROOT) and /ws on
+// its HTTP listener, and headless Chromium. The page must stream the spawn region, check every chunk's hash, weld the
 // seams and draw a cave; report a tampered chunk; survive a server restart with the
 // banner shown meanwhile; and say when the server is unreachable or incompatible.
 // Figures (time to first picture and to the spawn region, frames per second while
@@ -10,7 +10,7 @@ import { writeFileSync } from "node:fs";
 import { join } from "node:path";
 import { after, before, test } from "node:test";
 import { importWeb, launchBrowser, measurePicture, openPage, waitForStatus } from "./browser.mjs";
-import { startWebFront } from "./web_fixture.mjs";
+import { startTamperProxy } from "./ws_proxy.mjs";
 import { env, protocol, startServer, tmpDir } from "./test_support.mjs";
 
 const webRoot = env("CAVE_WEB_ROOT");
@@ -23,14 +23,22 @@ let browser, closeBrowser;
 before(async () => ({ browser, close: closeBrowser } = await launchBrowser()));
 after(async () => { await closeBrowser?.(); });
 
+// cave-server with its HTTP listener serving the page and /ws (on `httpPort`, or any
+// free port); resolves to the server of test_support.mjs with `url`, the page's.
+async function startViewerServer(httpPort = 0) {
+  const server = await startServer(["--http-port", String(httpPort), "--web-root", webRoot]);
+  server.url = `http://127.0.0.1:${server.httpPort}/`;
+  return server;
+}
+
 const spawnDone = `(s) => s.spawnCompleteMs !== null && s.chunksHashChecked >= ${kMinChunks} && s.chunksWelded >= 5 && s.firstPictureMs !== null`;
 
 test("the page streams, checks, welds and draws the spawn region", { timeout: kTimeoutMs }, async () => {
-  const server = await startServer();
-  const front = await startWebFront(webRoot, { upstreamPort: server.port });
-  const page = await openPage(browser, front.url);
+  const server = await startViewerServer();
+  const page = await openPage(browser, server.url);
   try {
     const s = await waitForStatus(page, spawnDone, kTimeoutMs - 30000, "spawn region");
+    assert.equal(s.chunksMeshopt, s.chunksReceived, "the page asks for and decodes meshopt");
     assert.equal(s.hashMismatches, 0);
     assert.equal(s.decodeErrors, 0);
     assert.equal(s.cracks, 0);
@@ -61,22 +69,22 @@ test("the page streams, checks, welds and draws the spawn region", { timeout: kT
                 `after navigation start (${s.chunksReceived} chunks, ${(s.bytesReceived / 1e6).toFixed(2)} MB, ` +
                 `region latency ${s.lastRegionLatencyMs} ms); walking ${walked.toFixed(1)} m: ${fps.toFixed(1)} fps ` +
                 `(SwiftShader, a lower bound); after the walk ${end.s.chunksReceived} chunks, ` +
-                `${(end.s.bytesReceived / 1e6).toFixed(2)} MB received, ${end.s.chunksSkipped} skipped as held`);
+                `${(end.s.bytesReceived / 1e6).toFixed(2)} MB received (meshes ${(end.s.meshBytes / 1e6).toFixed(2)} MB ` +
+                `meshopt for ${(end.s.canonicalBytes / 1e6).toFixed(2)} MB canonical), ${end.s.chunksSkipped} skipped as held`);
     assert.deepEqual(page.errors, []);
   } finally {
     await page.close();
-    await front.close();
     await server.stop();
   }
 });
 
 test("a tampered chunk is reported and not drawn", { timeout: kTimeoutMs }, async () => {
-  const server = await startServer();
-  const front = await startWebFront(webRoot, { upstreamPort: server.port, tamperChunk: 3 });
-  const page = await openPage(browser, front.url);
+  const server = await startViewerServer();
+  const proxy = await startTamperProxy(`ws://127.0.0.1:${server.httpPort}/ws`, 3);
+  const page = await openPage(browser, `${server.url}?ws=${proxy.url}`);
   try {
     const s = await waitForStatus(page, "(s) => s.spawnCompleteMs !== null", kTimeoutMs - 30000, "spawn region");
-    assert.equal(front.tampered(), 1);
+    assert.equal(proxy.tampered(), 1);
     assert.equal(s.hashMismatches, 1);
     assert.equal(s.chunksHashChecked, s.chunksReceived - 1);
     assert.equal(s.chunksHeld, s.chunksHashChecked);
@@ -84,15 +92,15 @@ test("a tampered chunk is reported and not drawn", { timeout: kTimeoutMs }, asyn
     writeFileSync(join(out, "viewer_tampered.png"), await page.screenshot({ type: "png" }));
   } finally {
     await page.close();
-    await front.close();
+    await proxy.close();
     await server.stop();
   }
 });
 
 test("the page reconnects across a server restart, with the banner meanwhile", { timeout: kTimeoutMs }, async () => {
-  let server = await startServer();
-  const front = await startWebFront(webRoot, { upstreamPort: server.port });
-  const page = await openPage(browser, front.url);
+  let server = await startViewerServer();
+  const port = server.httpPort;
+  const page = await openPage(browser, server.url);
   try {
     const first = await waitForStatus(page, "(s) => s.spawnCompleteMs !== null", kTimeoutMs / 3, "spawn region");
     await server.stop();
@@ -101,8 +109,7 @@ test("the page reconnects across a server restart, with the banner meanwhile", {
     writeFileSync(join(out, "viewer_reconnecting.png"), await page.screenshot({ type: "png" }));
     // Let at least one retry fail, then bring a server back.
     await waitForStatus(page, "(s) => /unreachable/.test(s.banner ?? '')", 30000, "a failed retry");
-    server = await startServer();
-    front.setUpstream(server.port);
+    server = await startViewerServer(port);  // the same address: the page's URL
     const back = await waitForStatus(page, `(s) => s.connects >= 2 && s.regionsCompleted > ${first.regionsCompleted}`,
                                      kTimeoutMs / 3, "reconnect");
     assert.equal(back.banner, null);
@@ -111,7 +118,6 @@ test("the page reconnects across a server restart, with the banner meanwhile", {
     assert.ok(back.chunksSkipped >= first.chunksHeld / 2, `${back.chunksSkipped} skipped of ${first.chunksHeld} held`);
   } finally {
     await page.close();
-    await front.close();
     await server.stop();
   }
 });
@@ -123,20 +129,20 @@ test("an unreachable or incompatible server is shown in the banner", { timeout: 
   await new Promise((r) => wss.once("listening", r));
   wss.on("connection", (ws) => ws.once("message", () => ws.send(protocol.ServerMessage.encode(
     { world_info: { protocol_version: 2, world_name: "future" } }).finish())));
-  const front = await startWebFront(webRoot, { upstreamPort: 1 });
+  const server = await startViewerServer();
   const page = await browser.newPage();
   try {
-    await page.goto(`${front.url}?ws=ws://127.0.0.1:${wss.address().port}/ws`);
+    await page.goto(`${server.url}?ws=ws://127.0.0.1:${wss.address().port}/ws`);
     const s = await waitForStatus(page, "(s) => s.state === 'incompatible'", 30000, "incompatible");
     assert.match(s.banner, /server incompatible: server speaks protocol version 2, this page 1/);
     // Nothing listens on the port of a server just closed.
     const port = wss.address().port;
     await new Promise((r) => wss.close(r));
-    await page.goto(`${front.url}?ws=ws://127.0.0.1:${port}/ws`);
+    await page.goto(`${server.url}?ws=ws://127.0.0.1:${port}/ws`);
     const u = await waitForStatus(page, "(s) => s.state === 'unreachable'", 30000, "unreachable");
     assert.match(u.banner, /server unreachable at ws:\/\/127\.0\.0\.1:\d+\/ws.*retrying in/);
   } finally {
     await page.close();
-    await front.close();
+    await server.stop();
   }
 });
