@@ -45,16 +45,19 @@ void WebSocketEndpoint::Attach(mg_context* context, const char* path) {
 
 int WebSocketEndpoint::OnConnect(const mg_connection*, void* self) {
   auto* endpoint = static_cast<WebSocketEndpoint*>(self);
-  if (endpoint->live_.fetch_add(1) >= endpoint->max_) {
-    endpoint->live_.fetch_sub(1);
+  // Counted from OnReady to OnClose (both called exactly when a link exists), so that
+  // a refused or failed handshake cannot unbalance the count. Upgrades racing here may
+  // pass together: civetweb's thread pool is the hard bound.
+  if (endpoint->live_.load() >= endpoint->max_) {
     spdlog::warn("websocket: refused an upgrade, {} connections open", endpoint->max_);
-    return 1;  // civetweb refuses the upgrade; no close callback follows
+    return 1;  // civetweb refuses the upgrade
   }
   return 0;
 }
 
 void WebSocketEndpoint::OnReady(mg_connection* conn, void* self) {
   auto* endpoint = static_cast<WebSocketEndpoint*>(self);
+  endpoint->live_.fetch_add(1);
   auto* link = new CivetLink(conn);  // deleted in OnClose
   mg_set_user_connection_data(conn, link);
   link->session = endpoint->open_(link);
@@ -72,10 +75,9 @@ int WebSocketEndpoint::OnData(mg_connection* conn, int bits, char* data, size_t 
 void WebSocketEndpoint::OnClose(const mg_connection* conn, void* self) {
   auto* endpoint = static_cast<WebSocketEndpoint*>(self);
   auto* link = static_cast<CivetLink*>(mg_get_user_connection_data(conn));
-  if (link) {
-    if (link->session) link->session->OnDisconnected();  // no link call after this
-    delete link;
-  }
+  if (!link) return;
+  if (link->session) link->session->OnDisconnected();  // no link call after this
+  delete link;
   endpoint->live_.fetch_sub(1);
 }
 

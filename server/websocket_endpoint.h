@@ -46,7 +46,7 @@ class WebSocketEndpoint {
 
   const Open open_;
   const size_t max_;
-  std::atomic<size_t> live_{0};  // connections between connect and close
+  std::atomic<size_t> live_{0};  // connections between ready and close
 };
 
 }  // namespace cave

@@ -101,3 +101,37 @@ test("the page, /healthz and /ws share the listener", async () => {
   assert.equal((await fetch(`${base}/healthz`)).status, 200);
   assert.equal((await fetch(`${base}/no-such-file`)).status, 404);
 });
+
+test("at most 64 WebSocket connections; the next upgrade is refused until one closes", async () => {
+  const url = `ws://127.0.0.1:${server.httpPort}/ws`;
+  const connect = () => new Promise((resolve) => {
+    const ws = new WebSocket(url);
+    ws.once("open", () => resolve(ws));
+    ws.once("error", () => resolve(null));
+  });
+  const open = [];
+  try {
+    // Each one says Hello and gets WorldInfo: all 64 are served, not just accepted.
+    for (let i = 0; i < 64; ++i) {
+      const ws = await connect();
+      assert.ok(ws, `connection ${i} refused`);
+      open.push(ws);
+    }
+    const answered = await Promise.all(open.map((ws) => new Promise((resolve) => {
+      ws.once("message", (d) => resolve(protocol.decodeServer(Buffer.from(d)).world_info !== null));
+      ws.send(protocol.encodeClient({ hello: { protocol_version: 1 } }));
+    })));
+    assert.ok(answered.every(Boolean));
+    assert.equal(await connect(), null, "the 65th upgrade was accepted");
+    open.pop().close();
+    let again = null;
+    for (let i = 0; i < 50 && !again; ++i) {
+      await new Promise((r) => setTimeout(r, 100));
+      again = await connect();
+    }
+    assert.ok(again, "no place after one closed");
+    open.push(again);
+  } finally {
+    for (const ws of open) ws.terminate();
+  }
+});
