@@ -91,7 +91,10 @@ TEST(MetricsHttp, RoutesAnswerWhatTheyShould) {
   EXPECT_NE(metrics.headers.find("Content-Type: text/plain; version=0.0.4"), std::string::npos)
       << metrics.headers;
   EXPECT_NE(metrics.body.find("cave_build_info{"), std::string::npos);
-  EXPECT_EQ(HttpGet(http, "/").status, 404);
+  // "/" is the browser viewer (the build's bundle, the default --web-root).
+  const HttpResponse page = HttpGet(http, "/");
+  EXPECT_EQ(page.status, 200) << page.error;
+  EXPECT_NE(page.body.find("viewer.js"), std::string::npos);
   EXPECT_EQ(HttpGet(http, "/metrics/extra").status, 404);
   EXPECT_EQ(HttpRequest(http, "POST", "/metrics").status, 405);
   const HttpResponse head = HttpRequest(http, "HEAD", "/metrics");
