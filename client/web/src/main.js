@@ -94,12 +94,15 @@ function placeCamera(world) {
   if (params.get("mode") === "orbit") controls.setMode("orbit");
 }
 
-// Until the user moves, look along the longest open line of sight from the spawn, so
-// the first picture shows the chamber rather than the nearest wall.
-let lastAim = 0;
+// Until the user moves, and until the spawn region is complete, look along the longest
+// open line of sight from the spawn, so that the first picture shows the chamber rather
+// than the nearest wall.
+let lastAim = 0, aimedComplete = false;
 function aimAtOpenSpace(now) {
-  if (controls.touched || params.has("yaw") || status.triangles === 0 || now - lastAim < 500) return;
+  if (controls.touched || params.has("yaw") || aimedComplete || status.triangles === 0 ||
+      now - lastAim < 500) return;
   lastAim = now;
+  aimedComplete = status.spawnCompleteMs !== null;
   const p = scene.camera.position.toArray();
   let best = controls.yaw, bestDistance = -1;
   for (let i = 0; i < 16; ++i) {
