@@ -8,7 +8,8 @@ find_path(CIVETWEB_INCLUDE_DIR civetweb.h REQUIRED)
 find_library(CIVETWEB_LIBRARY civetweb REQUIRED)
 add_library(cave_server_lib STATIC chunk_cache.cpp histogram.cpp http_listener.cpp metrics.cpp
   prometheus_writer.cpp request_handler.cpp scheduler.cpp server.cpp server_config.cpp
-  server_stats.cpp session.cpp session_registry.cpp structured_log.cpp)
+  server_stats.cpp session.cpp session_registry.cpp structured_log.cpp websocket_endpoint.cpp
+  websocket_session.cpp)
 target_include_directories(cave_server_lib PUBLIC ${ASIO_INCLUDE_DIR})
 target_compile_definitions(cave_server_lib PUBLIC ASIO_STANDALONE ASIO_NO_DEPRECATED)
 target_link_libraries(cave_server_lib
@@ -21,4 +22,5 @@ target_compile_definitions(cave_server_lib PRIVATE CAVE_VERSION="${PROJECT_VERSI
 
 add_executable(cave-server main.cpp)
 target_link_libraries(cave-server PRIVATE cave_server_lib)
-target_compile_definitions(cave-server PRIVATE CAVE_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(cave-server PRIVATE CAVE_VERSION="${PROJECT_VERSION}"
+  CAVE_DEFAULT_WEB_ROOT="${CAVE_WEB_ROOT}")

@@ -197,10 +197,20 @@ void Server::Accept() {
           });
           return;
         }
-        auto session = std::make_shared<Session>(std::move(socket), ++next_session_, context_);
+        auto session = std::make_shared<Session>(std::move(socket), registry_.NextId(), context_);
         session->Start(registry_.Admit(session));
         Accept();
       });
+}
+
+std::shared_ptr<WebSocketSession> Server::OpenWebSocket(WebSocketLink* link) {
+  if (draining_.load()) return nullptr;
+  auto session = std::make_shared<WebSocketSession>(asio::make_strand(io_), registry_.NextId(),
+                                                    context_, link);
+  session->Start(registry_.Admit(session));
+  // A shutdown that began meanwhile may have missed it in ShutdownAll.
+  if (draining_.load()) session->BeginShutdown();
+  return session;
 }
 
 void Server::BeginShutdown() {
