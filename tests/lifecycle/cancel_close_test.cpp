@@ -58,7 +58,9 @@ TEST(CancelCloseTest, CancelledConnectionsAreClosedAndTheServerGoesIdle) {
   // The cancelled jobs finish within a second or two; then nothing may be left.
   const Leftovers left = WaitForCleanup(server.pid(), baseline_fds, milliseconds(15000));
   EXPECT_EQ(left.close_wait, 0);
-  EXPECT_EQ(left.fds, baseline_fds);
+  // At most the baseline: a leak shows as more; the baseline, taken just after start-up,
+  // may still hold a descriptor the server closes later (seen under ASan).
+  EXPECT_LE(left.fds, baseline_fds);
   // Past one idle timeout the server has no reason to run at all: a few timer wake-ups
   // cost microseconds, a spinning thread a whole core.
   std::this_thread::sleep_for(milliseconds(kIdleTimeoutMs + 500));

@@ -322,7 +322,7 @@ TEST(ChaosTest, TheServerIsLeftCleanAfterRandomClientBehaviour) {
   const Leftovers left = WaitForCleanup(pid, fds_before, milliseconds(20000));
   const auto settled = Clock::now();
   EXPECT_EQ(left.close_wait, 0);
-  EXPECT_EQ(left.fds, fds_before);
+  EXPECT_LE(left.fds, fds_before);  // more is a leak (the baseline may hold a start-up fd)
   std::this_thread::sleep_until(settled + milliseconds(kIdleTimeoutMs));
   const double cpu = CpuOver(pid, milliseconds(2000));
   EXPECT_LT(cpu, 0.1) << "CPU seconds in 2 s after settling";
