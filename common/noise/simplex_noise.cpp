@@ -12,7 +12,6 @@ namespace {
 constexpr double kF3 = SimplexNoise::kSkew;
 constexpr double kG3 = SimplexNoise::kUnskew;
 constexpr double kRadius2 = SimplexNoise::kRadius2;
-constexpr double kScale = SimplexNoise::kScale;
 
 // max(0, t) without a branch. For max(0, t) followed by the products below GCC emits
 // a data-dependent jump, which mispredicts often on scattered points; maxsd is exact
