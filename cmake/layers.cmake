@@ -18,7 +18,8 @@
 # before its first source builds.
 
 # The generation core, bottom to top. Derived from the real includes; each folder lists
-# only what it uses.
+# only what it uses. common/base (Expected/Status) is the vocabulary of failure, below all.
+cave_layer(common/base)
 cave_layer(common/noise)
 cave_layer(common/mesh)
 cave_layer(common/octree)

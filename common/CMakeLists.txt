@@ -7,19 +7,30 @@
 # once, for the layers above.
 
 # cave_common_library(FOLDER SOURCES...): the library cave_FOLDER of common/FOLDER.
+# A folder of headers only (no SOURCES) is an INTERFACE library.
 function(cave_common_library folder)
-  add_library(cave_${folder} STATIC ${ARGN})
-  add_dependencies(cave_${folder} cave_layers)  # no compiling past a layer violation
-  target_link_libraries(cave_${folder} PUBLIC glm::glm)
+  if(ARGN)
+    add_library(cave_${folder} STATIC ${ARGN})
+    add_dependencies(cave_${folder} cave_layers)  # no compiling past a layer violation
+    set(scope PUBLIC)
+  else()
+    add_library(cave_${folder} INTERFACE)
+    set(scope INTERFACE)
+  endif()
+  target_link_libraries(cave_${folder} ${scope} glm::glm)
   foreach(dep IN LISTS CAVE_LAYER_common/${folder})
     if(dep MATCHES "^common/(.+)$")
-      target_link_libraries(cave_${folder} PUBLIC cave_${CMAKE_MATCH_1})
+      target_link_libraries(cave_${folder} ${scope} cave_${CMAKE_MATCH_1})
     endif()
   endforeach()
   set_property(GLOBAL APPEND PROPERTY CAVE_COMMON_LIBRARIES cave_${folder})
 endfunction()
 
 # Bottom to top, as in cmake/layers.cmake. One source a line.
+
+# Expected/Status, the convention for recoverable failures (base/expected.h): headers only.
+cave_common_library(base)
+
 cave_common_library(noise
   noise/fractal_noise.cpp
   noise/lattice_hash.cpp
