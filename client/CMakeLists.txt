@@ -20,6 +20,7 @@ add_library(cave_client_lib STATIC
   chunk_check.cpp
   cli_args.cpp
   fetch_command.cpp
+  fetch_stream.cpp
   generate_command.cpp
   health_command.cpp
   info_command.cpp
@@ -31,6 +32,9 @@ add_library(cave_client_lib STATIC
   move_pattern.cpp
   net/handshake.cpp
   net/stream_client.cpp
+  region_arg.cpp
+  region_generation.cpp
+  region_output.cpp
   region_receiver.cpp
   replay_command.cpp
   replay_manifest.cpp

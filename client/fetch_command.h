@@ -4,12 +4,13 @@
 //   cave-client fetch --server HOST:PORT (--box X0 Y0 Z0 X1 Y1 Z1 | --sphere X Y Z R)
 //                     [--out FILE.ply] [--png FILE] [--stats FILE.json] [--timeout S]
 //
-// One connection, one Hello, one RegionRequest. Every Chunk is checked: its hash is
-// XXH3-64 of its mesh bytes, the bytes decode (DecodeChunk) to the announced key, chunk
-// size and generator version, and the set of chunks received is exactly the set the
-// region meets (common/chunk/region.h, the rule the server and `generate` share). The
-// chunks are welded in that set's order, so the mesh written is the one `cave-client
-// generate` writes for the same box.
+// One connection, one Hello, one RegionRequest, streamed by FetchStream (fetch_stream.h).
+// Every message is judged by the request's RegionReceiver, the checks every client
+// shares: a chunk's hash is XXH3-64 of its canonical bytes, they decode to the announced
+// key, chunk size and generator version, and the chunks received are exactly the
+// region's (common/protocol/region_chunks.h, the rule the server and `generate` share).
+// The tail (region_output.h) welds them in key order, so the mesh written is the one
+// `cave-client generate` writes for the same box.
 #pragma once
 
 namespace cave {

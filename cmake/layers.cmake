@@ -28,7 +28,7 @@ cave_layer(common/speleothem common/distribution common/noise)
 cave_layer(common/surface common/mesh common/octree)
 cave_layer(common/world common/distribution common/noise common/octree common/speleothem)
 cave_layer(common/chunk common/mesh common/octree common/surface common/world)
-cave_layer(common/protocol common/chunk)
+cave_layer(common/protocol common/chunk common/world)
 cave_layer(common/model common/distribution common/mesh common/noise common/octree
   common/speleothem common/surface)
 

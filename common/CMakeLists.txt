@@ -95,7 +95,8 @@ target_link_libraries(cave_chunk PRIVATE ${XXHASH_LIBRARY} meshoptimizer::meshop
 
 cave_common_library(protocol
   protocol/messages.cpp
-  protocol/region_chunks.cpp)
+  protocol/region_chunks.cpp
+  protocol/world_info.cpp)
 
 cave_common_library(model
   model/cave_model.cpp

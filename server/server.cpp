@@ -11,6 +11,7 @@
 
 #include "common/chunk/chunk_codec.h"
 #include "common/chunk/chunk_generator.h"
+#include "common/protocol/world_info.h"
 #include "server/metrics.h"
 
 namespace cave {
@@ -27,17 +28,8 @@ constexpr auto kAcceptRetry = std::chrono::milliseconds(100);
 }  // namespace
 
 protocol::WorldInfo WorldInfoOf(const World& world, const ServerConfig& config) {
-  const WorldSpec& spec = world.spec();
-  protocol::WorldInfo info;
-  info.generator_version = kGeneratorVersion;
-  info.seed = spec.seed;
-  info.voxel_size = spec.voxel_size;
-  info.chunk_size = static_cast<uint32_t>(spec.chunk_size);
-  info.bounds_min = world.bounds().lo;
-  info.bounds_max = world.bounds().hi;
-  info.spawn = world.spawn();
+  protocol::WorldInfo info = protocol::DescribeWorld(world);
   info.limits = LimitsOf(config);
-  info.world_name = spec.name;
   info.encodings = {MeshEncoding::kMeshopt, MeshEncoding::kRaw};
   return info;
 }

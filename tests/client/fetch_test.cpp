@@ -76,6 +76,31 @@ TEST(FetchTest, EqualsOfflineGenerateChunkByChunkAndWelded) {
   EXPECT_EQ(stopped.stats["chunks_sent"], chunks);
 }
 
+// A box across the world's corner: offline `generate` answers with the chunks the server
+// streams (clipped to the world's bounds), not every chunk the box meets.
+TEST(FetchTest, OfflineGenerateClipsAtTheWorldsEdgeAsTheServerDoes) {
+  ServerProcess server;
+  std::string error;
+  ASSERT_TRUE(server.Start({"--threads", "2"}, &error)) << error;
+  const p::WorldInfo info = AskWorldInfo(server);
+  const glm::dvec3 lo = info.bounds_min - glm::dvec3(20), hi = info.bounds_min + glm::dvec3(20);
+  const FetchRun fetch = RunFetch(server.address(), lo, hi, "corner", {});
+  ASSERT_EQ(fetch.exit_code, 0) << fetch.err;
+  const std::string gen_json = TestFile("corner_generate.json");
+  std::remove(gen_json.c_str());
+  const ProgramResult gen =
+      RunProgram({CAVE_CLIENT_BIN, "generate", "--box", Num(lo.x), Num(lo.y), Num(lo.z), Num(hi.x),
+                  Num(hi.y), Num(hi.z), "--threads", "2", "--stats", gen_json, "--quiet"},
+                 milliseconds(120000), TestFile("corner_generate.err"));
+  ASSERT_EQ(gen.exit_code, 0) << gen.err;
+  const nlohmann::json gen_stats = nlohmann::json::parse(ReadFile(gen_json));
+  const size_t unclipped = Keys(info, lo, hi).size();
+  ASSERT_GT(fetch.stats["chunk_hashes"].size(), 0u);
+  EXPECT_LT(fetch.stats["chunk_hashes"].size(), unclipped);
+  EXPECT_EQ(gen_stats["chunk_hashes"], fetch.stats["chunk_hashes"]);
+  EXPECT_EQ(gen_stats["chunks"].get<size_t>(), fetch.stats["chunk_hashes"].size());
+}
+
 // The compressed wire encoding (fetch's default) and raw (what an older client gets)
 // deliver the same chunks: equal hashes over the canonical bytes and the same welded
 // file; meshopt at a quarter of raw's bytes per triangle, each counted by the server.

@@ -311,8 +311,7 @@ TEST_F(ClusterTest, FetchesSurviveAKilledReplicaAndSigtermDrains) {
   Cluster cluster;
   std::string error;
   ASSERT_TRUE(cluster.Start(3, &error)) << error << cluster.Transcript();
-  // About 21 x 2 x 21 chunks around spawn, inside the world (the server clips at its
-  // edge, offline generate does not): cold, about half a second of streaming for a
+  // About 21 x 2 x 21 chunks around spawn, inside the world: cold, about half a second of streaming for a
   // one-worker replica, and the kill comes as soon as every fetch has its WorldInfo, so
   // it lands mid-stream however fast generation is.
   const std::vector<std::string> box = BoxAroundSpawn(0, 160, 12);

@@ -1,0 +1,93 @@
+#include "client/region_output.h"
+
+#include <cstdio>
+#include <fstream>
+
+#include "client/render/mesh_renderer.h"
+#include "client/render/png_writer.h"
+#include "common/mesh/mesh_writer.h"
+
+namespace cave {
+
+std::string HashHex(uint64_t hash) {
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
+  return hex;
+}
+
+void AddOutputFlags(CliArgs* args, const std::string& stats_help) {
+  args->AddValue("out", "write the welded mesh: PLY, or OBJ if FILE ends in .obj");
+  args->AddValue("png", "render the welded region to a PNG file");
+  args->AddValue("stats", stats_help);
+}
+
+RegionOutputPaths OutputPathsOf(const CliArgs& args) {
+  return {args.Value("out"), args.Value("png"), args.Value("stats")};
+}
+
+AssembledRegion AssembleRegion(const std::vector<RegionChunk>& chunks, double voxel_size) {
+  AssembledRegion out;
+  std::vector<const ChunkMesh*> meshes;
+  meshes.reserve(chunks.size());
+  for (const RegionChunk& c : chunks) {
+    meshes.push_back(c.mesh);
+    out.chunks_with_surface += !c.mesh->empty();
+    const ChunkKey& k = c.mesh->key;
+    out.chunk_hashes[std::to_string(k.x) + "," + std::to_string(k.y) + "," + std::to_string(k.z)] =
+        HashHex(c.hash);
+  }
+  out.report = ValidateRegion(meshes, voxel_size);
+  out.welded = WeldChunks(meshes, voxel_size);
+  return out;
+}
+
+std::string ValidationSummary(const RegionReport& report, bool complete) {
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "validation: %s (interior open edges %zu, outer open edges %zu, non-manifold "
+                "edges %zu)",
+                !complete           ? "INCOMPLETE"
+                : report.seamless() ? "seamless"
+                                    : "BROKEN SEAMS",
+                report.interior_open_edges, report.outer_open_edges, report.mesh.nonmanifold_edges);
+  return line;
+}
+
+void AddRegionStats(const AssembledRegion& region, nlohmann::ordered_json* stats) {
+  nlohmann::ordered_json& j = *stats;
+  const RegionReport& r = region.report;
+  j["chunks_with_surface"] = region.chunks_with_surface;
+  j["triangles"] = region.welded.mesh.triangles.size();
+  j["vertices"] = region.welded.mesh.positions.size();
+  j["seamless"] = r.seamless();
+  j["interior_open_edges"] = r.interior_open_edges;
+  j["outer_open_edges"] = r.outer_open_edges;
+  j["nonmanifold_edges"] = r.mesh.nonmanifold_edges;
+  j["interior_nonmanifold_vertices"] = r.interior_nonmanifold_vertices;
+  j["degenerate_triangles"] = r.mesh.degenerate_triangles;
+  j["duplicate_triangles"] = r.mesh.duplicate_triangles;
+  j["chunk_hashes"] = region.chunk_hashes;
+}
+
+Status WriteRegionFiles(const AssembledRegion& region, const RegionOutputPaths& paths,
+                        const glm::dvec3& inside) {
+  std::string failures, error;
+  const Mesh& mesh = region.welded.mesh;
+  if (paths.mesh && !WriteMesh(mesh, *paths.mesh, &error)) failures += error + "\n";
+  if (paths.png &&
+      !WritePng(RenderMesh(mesh, RegionViewOptions(mesh, inside)), *paths.png, &error)) {
+    failures += error + "\n";
+  }
+  if (failures.empty()) return OkStatus();
+  failures.pop_back();
+  return Unexpected(failures);
+}
+
+Status WriteStatsFile(const std::string& path, const nlohmann::ordered_json& stats) {
+  std::ofstream f(path);
+  f << stats.dump(2) << "\n";
+  if (!f) return Unexpected("cannot write " + path);
+  return OkStatus();
+}
+
+}  // namespace cave
