@@ -1,6 +1,7 @@
-// A dense bit-per-voxel occupancy grid (1 = stone). Used as the plain-array reference
-// the octree is checked against, for the final classification that the surface stage
-// reads (manifold splitting), and later for cached raw occupancy per chunk.
+// A dense bit-per-voxel occupancy grid (1 = stone). Used for a chunk's classification
+// window (filled from the shared brick cache, common/world/brick_cache.h, and cleaned in
+// place), the final classification the surface stage reads (manifold splitting), and as
+// the plain-array reference the octree is checked against.
 //
 // Bit layout: rows along x, each padded to whole 64-bit words: voxel (x, y, z) is bit
 // x % 64 of word (y + ny * z) * words_per_row() + x / 64. A run along x is contiguous,
