@@ -20,6 +20,7 @@
 #include "common/chunk/region.h"
 #include "tests/client/server_process.h"
 #include "tests/client/test_session.h"
+#include "tests/common/protocol/small_world_info.h"
 
 namespace cave::test {
 namespace {
@@ -57,13 +58,10 @@ class FakeServer {
   std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
 
   static p::WorldInfo Info() {
-    p::WorldInfo w;
+    p::WorldInfo w = SmallWorldInfo();
     w.generator_version = 1;
-    w.voxel_size = 0.5;
-    w.chunk_size = 32;
-    w.bounds_min = glm::dvec3(-100);
-    w.bounds_max = glm::dvec3(100);
     w.world_name = "fake";
+    w.encodings = {};  // an older server's WorldInfo: raw chunks only
     return w;
   }
 

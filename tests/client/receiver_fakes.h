@@ -9,6 +9,7 @@
 #include "common/chunk/chunk_encoding.h"
 #include "common/chunk/chunk_mesh.h"
 #include "common/protocol/messages.h"
+#include "tests/common/protocol/small_world_info.h"
 
 namespace cave::test {
 
@@ -16,12 +17,8 @@ namespace p = protocol;
 
 // A world of 16 m chunks (0.5 m voxels, 32 per chunk) spanning [-64, 64] m.
 inline p::WorldInfo FakeWorld() {
-  p::WorldInfo w;
+  p::WorldInfo w = SmallWorldInfo();
   w.generator_version = 2;
-  w.voxel_size = 0.5;
-  w.chunk_size = 32;
-  w.bounds_min = glm::dvec3(-64);
-  w.bounds_max = glm::dvec3(64);
   w.limits.max_chunks_per_request = 64;
   return w;
 }

@@ -33,6 +33,7 @@
 #include "proto/protocol_convert.h"
 #include "server/request_handler.h"
 #include "server/server_config.h"
+#include "tests/common/protocol/small_world_info.h"
 #include "tests/server/handler_fakes.h"
 
 namespace {
@@ -52,15 +53,10 @@ cave::ServerConfig FuzzConfig() {
 
 // A world of [-64, 64]^3 m in 16 m chunks, as in the unit tests.
 p::WorldInfo FuzzWorld(const cave::ServerConfig& config) {
-  p::WorldInfo w;
+  p::WorldInfo w = cave::test::SmallWorldInfo();
   w.seed = 1;
-  w.voxel_size = 0.5;
-  w.chunk_size = 32;
-  w.bounds_min = glm::dvec3(-64);
-  w.bounds_max = glm::dvec3(64);
   w.limits = cave::LimitsOf(config);
   w.world_name = "fuzz";
-  w.encodings = {cave::MeshEncoding::kMeshopt, cave::MeshEncoding::kRaw};  // as the server's
   return w;
 }
 

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "common/chunk/region.h"
+#include "tests/common/protocol/small_world_info.h"
 #include "tests/server/handler_fakes.h"
 
 namespace cave {
@@ -25,14 +26,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // 16 m chunks in a world of [-64, 64]^3 m (8 chunks per axis); the margin is one chunk,
 // so coordinates in [-80, 80] are accepted.
 p::WorldInfo TestWorld() {
-  p::WorldInfo w;
+  p::WorldInfo w = test::SmallWorldInfo();
   w.seed = 7;
-  w.voxel_size = 0.5;
-  w.chunk_size = 32;
-  w.bounds_min = glm::dvec3(-64);
-  w.bounds_max = glm::dvec3(64);
   w.world_name = "test";
-  w.encodings = {MeshEncoding::kMeshopt, MeshEncoding::kRaw};
   return w;
 }
 
