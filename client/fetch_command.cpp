@@ -195,7 +195,7 @@ int RunFetchCommand(int argc, char** argv, int first) {
     nlohmann::ordered_json j =
         StreamStats(o, fetch, client, keys.size(), per_triangle, ok, seconds);
     AddRegionStats(region, &j);
-    if (Status written = WriteStatsFile(*o.outputs.stats, j); !written)
+    if (Status written = WriteJsonFile(*o.outputs.stats, j); !written)
       status = Failure(written.error());
   }
   return status;

@@ -174,7 +174,7 @@ int RunGenerateCommand(int argc, char** argv, int first) {
     j["ns_per_voxel"] = 1e9 * generated.seconds / chunk_voxels;
     AddGenerationStats(sums, chunk_voxels, &j);
     AddRegionStats(region, &j);
-    if (Status written = WriteStatsFile(*o.outputs.stats, j); !written)
+    if (Status written = WriteJsonFile(*o.outputs.stats, j); !written)
       status = Failure(written.error());
   }
   return status;

@@ -83,9 +83,9 @@ Status WriteRegionFiles(const AssembledRegion& region, const RegionOutputPaths& 
   return Unexpected(failures);
 }
 
-Status WriteStatsFile(const std::string& path, const nlohmann::ordered_json& stats) {
+Status WriteJsonFile(const std::string& path, const nlohmann::ordered_json& json) {
   std::ofstream f(path);
-  f << stats.dump(2) << "\n";
+  f << json.dump(2) << "\n";
   if (!f) return Unexpected("cannot write " + path);
   return OkStatus();
 }

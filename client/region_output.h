@@ -50,7 +50,7 @@ void AddRegionStats(const AssembledRegion& region, nlohmann::ordered_json* stats
 struct RegionOutputPaths {
   std::optional<std::string> mesh;   // PLY, or OBJ if it ends in .obj (WriteMesh)
   std::optional<std::string> png;    // a picture from inside, around `inside`
-  std::optional<std::string> stats;  // JSON (WriteStatsFile)
+  std::optional<std::string> stats;  // JSON (WriteJsonFile)
 };
 
 // Declares --out, --png and --stats (described by `stats_help`) on `args`, and reads them
@@ -63,8 +63,9 @@ RegionOutputPaths OutputPathsOf(const CliArgs& args);
 Status WriteRegionFiles(const AssembledRegion& region, const RegionOutputPaths& paths,
                         const glm::dvec3& inside);
 
-// Writes `stats` as indented JSON to `path`; fails with "cannot write PATH".
-Status WriteStatsFile(const std::string& path, const nlohmann::ordered_json& stats);
+// Writes `json` (a --stats or --json report) indented to `path`; fails with "cannot
+// write PATH".
+Status WriteJsonFile(const std::string& path, const nlohmann::ordered_json& json);
 
 // 16 lower-case hex digits.
 std::string HashHex(uint64_t hash);
