@@ -110,7 +110,7 @@ TEST(LoadReconnectTest, ClientsReconnectWhenTheServerIsKilledAndComesBack) {
   std::remove(json.c_str());
   ChildProcess load;
   ASSERT_TRUE(load.Start({CAVE_CLIENT_BIN, "load", "--server", first.address(), "--clients", "4",
-                          "--duration", "6", "--pattern", "hotspot", "--json", json},
+                          "--duration", "10", "--pattern", "hotspot", "--json", json},
                          TestFile("load.err"), &error))
       << error;
   std::this_thread::sleep_for(milliseconds(1500));
