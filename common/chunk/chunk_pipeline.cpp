@@ -115,16 +115,16 @@ void ChunkPipeline::Mesh() {
   const Occupancy occ{&window_, origin_};
   AddMarginFaces(window_, origin_, chunk_lo_, size_, margin_, &faces_);
   BoundaryMeshStats mesh_stats;
-  lattice_ = BuildBoundaryMesh(faces_, occ, true, &mesh_stats, &triangle_face_);
+  BuildBoundaryMesh(faces_, occ, true, &mesh_stats, &triangle_face_, &mesh_scratch_, &lattice_);
   result_.stats.tjunctions_split = mesh_stats.tjunctions_split;
-  mesh_ = lattice_.ToMesh();
+  lattice_.ToMesh(&mesh_);
 }
 
 void ChunkPipeline::SmoothAndNormals() {
   const WorldSpec& spec = field_->world().spec();
-  const VertexAdjacency adjacency = BuildAdjacency(mesh_.triangles, mesh_.positions.size());
-  LaplacianSmooth(adjacency, spec.lambda, spec.smooth_iterations, &mesh_.positions);
-  normals_ = ComputeVertexNormals(mesh_);
+  BuildAdjacency(mesh_.triangles, mesh_.positions.size(), &adjacency_scratch_, &adjacency_);
+  LaplacianSmooth(adjacency_, spec.lambda, spec.smooth_iterations, &mesh_.positions, &smooth_next_);
+  ComputeVertexNormals(mesh_, NormalWeighting::kInverseArea, &normals_scratch_, &normals_);
 }
 
 void ChunkPipeline::EncodeAndHash() {

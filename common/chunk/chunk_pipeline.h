@@ -28,7 +28,10 @@
 #include "common/mesh/mesh.h"
 #include "common/octree/voxel_grid.h"
 #include "common/surface/boundary_face.h"
+#include "common/surface/boundary_mesh.h"
+#include "common/surface/laplacian_smoothing.h"
 #include "common/surface/lattice_mesh.h"
+#include "common/surface/vertex_normals.h"
 #include "common/world/world_field.h"
 
 namespace cave {
@@ -71,8 +74,13 @@ class ChunkPipeline {
   std::vector<BoundaryFace> faces_;
   size_t own_faces_ = 0;
   std::vector<uint32_t> triangle_face_;
+  BoundaryMeshScratch mesh_scratch_;
   LatticeMesh lattice_;
   cave::Mesh mesh_;
+  AdjacencyScratch adjacency_scratch_;
+  VertexAdjacency adjacency_;
+  std::vector<glm::dvec3> smooth_next_;
+  NormalsScratch normals_scratch_;
   std::vector<glm::dvec3> normals_;
   std::vector<uint32_t> remap_, used_;
   GeneratedChunk result_;

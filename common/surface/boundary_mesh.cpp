@@ -23,7 +23,10 @@ using TriangleKeys = std::array<SurfaceVertex, 3>;
 // point are O(1), so the edge search costs only the points of each edge.
 class CornerIndex {
  public:
-  explicit CornerIndex(const std::vector<glm::ivec3>& corners) {
+  // `storage` holds the bitmap (reused from call to call); it must outlive the index.
+  CornerIndex(const std::vector<glm::ivec3>& corners, std::vector<uint64_t>* storage)
+      : bits_(*storage) {
+    bits_.clear();
     if (corners.empty()) return;
     lo_ = hi_ = corners.front();
     for (const glm::ivec3& p : corners) {
@@ -67,23 +70,29 @@ class CornerIndex {
 
  private:
   glm::ivec3 lo_{0}, hi_{0}, dims_{0};
-  std::vector<uint64_t> bits_;
+  std::vector<uint64_t>& bits_;
 };
 
 // Sorts the pairs (keys[i], payload[i]) by key, stably; every key < 2^bits. LSD radix
 // sort, one histogram pass for all digits, then one scatter pass per digit of up to 13
 // bits: a few linear passes instead of a comparison sort.
-void RadixSortPairs(std::vector<uint64_t>* keys, std::vector<uint32_t>* payload, int bits) {
+// `k2`, `p2` and `count` are working buffers.
+void RadixSortPairs(std::vector<uint64_t>* keys, std::vector<uint32_t>* payload, int bits,
+                    std::vector<uint64_t>* k2_buffer, std::vector<uint32_t>* p2_buffer,
+                    std::vector<uint32_t>* count_buffer) {
   constexpr int kMaxDigit = 13;
   const int passes = std::max(1, (bits + kMaxDigit - 1) / kMaxDigit);
   const int digit = (bits + passes - 1) / passes;
   const size_t buckets = size_t{1} << digit, mask = buckets - 1;
   const size_t n = keys->size();
-  std::vector<uint32_t> count(buckets * passes, 0);
+  std::vector<uint32_t>& count = *count_buffer;
+  count.assign(buckets * passes, 0);
   for (uint64_t k : *keys)
     for (int d = 0; d < passes; ++d) ++count[d * buckets + ((k >> (d * digit)) & mask)];
-  std::vector<uint64_t> k2(n);
-  std::vector<uint32_t> p2(n);
+  std::vector<uint64_t>& k2 = *k2_buffer;
+  std::vector<uint32_t>& p2 = *p2_buffer;
+  k2.resize(n);
+  p2.resize(n);
   for (int d = 0; d < passes; ++d) {
     uint32_t* c = count.data() + d * buckets;
     uint32_t sum = 0;
@@ -105,8 +114,17 @@ void RadixSortPairs(std::vector<uint64_t>* keys, std::vector<uint32_t>* payload,
 
 class FaceMesher {
  public:
-  FaceMesher(const Occupancy& occupancy, const CornerIndex* corners, BoundaryMeshStats* stats)
-      : occ_(occupancy), corners_(corners), stats_(stats) {
+  FaceMesher(const Occupancy& occupancy, const CornerIndex* corners, BoundaryMeshStats* stats,
+             BoundaryMeshScratch* scratch)
+      : occ_(occupancy),
+        corners_(corners),
+        line_(scratch->line),
+        stats_(stats),
+        local_(scratch->local),
+        tris_(scratch->tris),
+        config_(scratch->config),
+        edge_(scratch->edge) {
+    config_.clear();
     // A lattice point is a corner of about four faces: remember its configuration over
     // the corners' box (a chunk's is ~41^3 points; larger boxes compute every time).
     if (corners->points() <= kMaxCachedPoints) config_.assign(corners->points(), -1);
@@ -179,7 +197,7 @@ class FaceMesher {
       glm::ivec3 q = p;
       q[axis] += step;
       int code = -1;
-      if (AlternatingAirSide(f, glm::min(p, q), axis, &code)) {
+      if (AlternatingAirSide(f, glm::min(p, q), step > 0 ? q : p, axis, &code)) {
         Add(SurfaceVertex{p + q, static_cast<uint8_t>(kMidpointCopyBase + code)}, out);
         ++stats_->alternating_edge_splits;
       }
@@ -194,15 +212,18 @@ class FaceMesher {
 
   // Whether the four voxels around the unit edge from lattice point p along `axis`
   // alternate stone and air; if so *code names the air voxel of face f among them.
-  bool AlternatingAirSide(const BoundaryFace& f, const glm::ivec3& p, int axis, int* code) const {
+  // `hi` = p + 1 along `axis`, a point of f's edge: its eight voxels p_hi - 1 + o with
+  // o[axis] = 0 are exactly the four around the edge, so the ring comes from its cached
+  // configuration instead of four voxel reads.
+  bool AlternatingAirSide(const BoundaryFace& f, const glm::ivec3& p, const glm::ivec3& hi,
+                          int axis, int* code) {
     const int c = (axis + 1) % 3, dd = (axis + 2) % 3;
     static constexpr int kCycle[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    const uint8_t config = Config(hi);
     uint8_t ring = 0;
     for (int i = 0; i < 4; ++i) {
-      glm::ivec3 v = p;
-      v[c] += kCycle[i][0] - 1;
-      v[dd] += kCycle[i][1] - 1;
-      if (occ_.Stone(v)) ring |= static_cast<uint8_t>(1u << i);
+      const int bit = kCycle[i][0] << c | kCycle[i][1] << dd;
+      ring |= static_cast<uint8_t>(((config >> bit) & 1u) << i);
     }
     if (!IsAlternatingRing(ring)) return false;
     // The face's air voxel: across the plane on the normal's side, and on the face's
@@ -232,14 +253,15 @@ class FaceMesher {
     local_.push_back(v);
   }
 
+  // The buffers are the scratch's (reused from face to face and from call to call).
   const Occupancy& occ_;
   const CornerIndex* corners_;
-  std::vector<int> line_;
+  std::vector<int>& line_;
   BoundaryMeshStats* stats_;
-  std::vector<SurfaceVertex> local_;
-  std::vector<Triangle> tris_;
-  std::vector<int16_t> config_;                // per point of the corners' box, -1 until computed
-  std::array<std::vector<uint32_t>, 4> edge_;  // reused from face to face
+  std::vector<SurfaceVertex>& local_;
+  std::vector<Triangle>& tris_;
+  std::vector<int16_t>& config_;  // per point of the corners' box, -1 until computed
+  std::array<std::vector<uint32_t>, 4>& edge_;
   const std::vector<uint32_t> none_;
 };
 
@@ -248,19 +270,30 @@ class FaceMesher {
 LatticeMesh BuildBoundaryMesh(const std::vector<BoundaryFace>& faces, const Occupancy& occupancy,
                               bool patch, BoundaryMeshStats* stats,
                               std::vector<uint32_t>* triangle_face) {
+  BoundaryMeshScratch scratch;
+  LatticeMesh mesh;
+  BuildBoundaryMesh(faces, occupancy, patch, stats, triangle_face, &scratch, &mesh);
+  return mesh;
+}
+
+void BuildBoundaryMesh(const std::vector<BoundaryFace>& faces, const Occupancy& occupancy,
+                       bool patch, BoundaryMeshStats* stats, std::vector<uint32_t>* triangle_face,
+                       BoundaryMeshScratch* scratch, LatticeMesh* out) {
   BoundaryMeshStats local_stats;
   local_stats.faces = faces.size();
   local_stats.triangles_before_patch = 2 * faces.size();
   // The corner positions of all faces: the points the edge search looks for.
-  std::vector<glm::ivec3> corner_points;
+  std::vector<glm::ivec3>& corner_points = scratch->corner_points;
+  corner_points.clear();
   corner_points.reserve(4 * faces.size());
   for (const BoundaryFace& f : faces) {
     for (const glm::ivec3& p : FaceMesher::Corners(f)) corner_points.push_back(p);
   }
-  const CornerIndex corners(corner_points);
-  FaceMesher mesher(occupancy, &corners, &local_stats);
+  const CornerIndex corners(corner_points, &scratch->corner_bits);
+  FaceMesher mesher(occupancy, &corners, &local_stats, scratch);
 
-  std::vector<TriangleKeys> keyed;
+  std::vector<TriangleKeys>& keyed = scratch->keyed;
+  keyed.clear();
   keyed.reserve(2 * faces.size());
   if (triangle_face != nullptr) triangle_face->clear();
   for (size_t i = 0; i < faces.size(); ++i) {
@@ -273,7 +306,8 @@ LatticeMesh BuildBoundaryMesh(const std::vector<BoundaryFace>& faces, const Occu
   // packs into one integer whose order is that of SurfaceVertex: x, y, z, copy. The
   // packed keys of all triangle corners are radix-sorted with their slots, which gives
   // the unique vertices in order and every slot's index in one pass.
-  LatticeMesh mesh;
+  LatticeMesh& mesh = *out;
+  mesh.vertices.clear();
   glm::ivec3 lo2(0), hi2(0);
   if (!corner_points.empty()) {
     lo2 = hi2 = corner_points.front();
@@ -300,8 +334,10 @@ LatticeMesh BuildBoundaryMesh(const std::vector<BoundaryFace>& faces, const Occu
             << kCopyBits) |
            v.copy;
   };
-  std::vector<uint64_t> packed;
-  std::vector<uint32_t> slots;
+  std::vector<uint64_t>& packed = scratch->packed;
+  std::vector<uint32_t>& slots = scratch->slots;
+  packed.clear();
+  slots.clear();
   packed.reserve(3 * keyed.size());
   slots.reserve(3 * keyed.size());
   for (const TriangleKeys& t : keyed)
@@ -309,8 +345,10 @@ LatticeMesh BuildBoundaryMesh(const std::vector<BoundaryFace>& faces, const Occu
       slots.push_back(static_cast<uint32_t>(packed.size()));
       packed.push_back(pack(v));
     }
-  RadixSortPairs(&packed, &slots, 3 * coord_bits + kCopyBits);
-  std::vector<uint32_t> index(packed.size());
+  RadixSortPairs(&packed, &slots, 3 * coord_bits + kCopyBits, &scratch->packed2, &scratch->slots2,
+                 &scratch->count);
+  std::vector<uint32_t>& index = scratch->index;
+  index.resize(packed.size());
   for (size_t j = 0; j < packed.size(); ++j) {
     if (j == 0 || packed[j] != packed[j - 1]) {
       const uint64_t k = packed[j];
@@ -327,7 +365,6 @@ LatticeMesh BuildBoundaryMesh(const std::vector<BoundaryFace>& faces, const Occu
     mesh.triangles[t] = {index[3 * t], index[3 * t + 1], index[3 * t + 2]};
   }
   if (stats != nullptr) *stats = local_stats;
-  return mesh;
 }
 
 }  // namespace cave

@@ -18,6 +18,7 @@
 // Thread safety: pure; reads the occupancy only.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -41,5 +42,28 @@ struct BoundaryMeshStats {
 LatticeMesh BuildBoundaryMesh(const std::vector<BoundaryFace>& faces, const Occupancy& occupancy,
                               bool patch, BoundaryMeshStats* stats,
                               std::vector<uint32_t>* triangle_face = nullptr);
+
+// Working buffers of BuildBoundaryMesh, kept by a caller that meshes many times (one
+// per thread, e.g. a chunk pipeline) so that once they have grown to a chunk's needs
+// no call allocates. The contents are meaningless between calls.
+struct BoundaryMeshScratch {
+  std::vector<glm::ivec3> corner_points;
+  std::vector<uint64_t> corner_bits;
+  std::vector<int16_t> config;
+  std::vector<std::array<SurfaceVertex, 3>> keyed;
+  std::vector<SurfaceVertex> local;
+  std::vector<Triangle> tris;
+  std::array<std::vector<uint32_t>, 4> edge;
+  std::vector<int> line;
+  std::vector<uint64_t> packed, packed2;
+  std::vector<uint32_t> slots, slots2, count, index;
+};
+
+// The same mesh as above, written into *out (its storage reused) with `scratch`'s
+// buffers. Neither pointer may be null; *out, *scratch and *triangle_face (if given)
+// are distinct objects owned by the caller.
+void BuildBoundaryMesh(const std::vector<BoundaryFace>& faces, const Occupancy& occupancy,
+                       bool patch, BoundaryMeshStats* stats, std::vector<uint32_t>* triangle_face,
+                       BoundaryMeshScratch* scratch, LatticeMesh* out);
 
 }  // namespace cave

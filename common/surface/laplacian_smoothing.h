@@ -31,10 +31,25 @@ struct VertexAdjacency {
 
 VertexAdjacency BuildAdjacency(const std::vector<Triangle>& triangles, size_t vertex_count);
 
+// Working buffers of BuildAdjacency for a caller that builds many (one per thread);
+// contents meaningless between calls.
+struct AdjacencyScratch {
+  std::vector<uint32_t> start, corner, fill, stamp;
+};
+
+// The same adjacency into *out (its storage reused), with `scratch`'s buffers.
+void BuildAdjacency(const std::vector<Triangle>& triangles, size_t vertex_count,
+                    AdjacencyScratch* scratch, VertexAdjacency* out);
+
 // Smooths *positions in place. Vertices without neighbours stay put.
 // Precondition (asserted): 0 <= lambda <= 1, iterations >= 0,
 // adjacency.offsets.size() == positions->size() + 1.
 void LaplacianSmooth(const VertexAdjacency& adjacency, double lambda, int iterations,
                      std::vector<glm::dvec3>* positions);
+
+// The same with a caller-kept buffer for the next pass's positions (contents meaningless
+// between calls; a distinct vector from *positions).
+void LaplacianSmooth(const VertexAdjacency& adjacency, double lambda, int iterations,
+                     std::vector<glm::dvec3>* positions, std::vector<glm::dvec3>* next_buffer);
 
 }  // namespace cave

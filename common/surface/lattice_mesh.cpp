@@ -4,10 +4,16 @@ namespace cave {
 
 Mesh LatticeMesh::ToMesh() const {
   Mesh mesh;
-  mesh.positions.reserve(vertices.size());
-  for (const SurfaceVertex& v : vertices) mesh.positions.push_back(glm::dvec3(v.key2) * 0.5);
-  mesh.triangles = triangles;
+  ToMesh(&mesh);
   return mesh;
+}
+
+void LatticeMesh::ToMesh(Mesh* out) const {
+  out->positions.clear();
+  out->normals.clear();
+  out->positions.reserve(vertices.size());
+  for (const SurfaceVertex& v : vertices) out->positions.push_back(glm::dvec3(v.key2) * 0.5);
+  out->triangles = triangles;
 }
 
 }  // namespace cave

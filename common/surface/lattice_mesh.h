@@ -40,6 +40,8 @@ struct LatticeMesh {
 
   // Positions in lattice units (key2 / 2), no normals.
   Mesh ToMesh() const;
+  // The same into *out, reusing its storage (normals cleared).
+  void ToMesh(Mesh* out) const;
 };
 
 }  // namespace cave

@@ -24,4 +24,15 @@ enum class NormalWeighting { kInverseArea, kArea };
 std::vector<glm::dvec3> ComputeVertexNormals(
     const Mesh& mesh, NormalWeighting weighting = NormalWeighting::kInverseArea);
 
+// Working buffers of ComputeVertexNormals for a caller that computes many (one per
+// thread); contents meaningless between calls.
+struct NormalsScratch {
+  std::vector<uint32_t> start, fill;
+  std::vector<Triangle> order;
+};
+
+// The same normals into *out (its storage reused), with `scratch`'s buffers.
+void ComputeVertexNormals(const Mesh& mesh, NormalWeighting weighting, NormalsScratch* scratch,
+                          std::vector<glm::dvec3>* out);
+
 }  // namespace cave
