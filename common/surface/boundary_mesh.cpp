@@ -74,13 +74,15 @@ class CornerIndex {
 };
 
 // Sorts the pairs (keys[i], payload[i]) by key, stably; every key < 2^bits. LSD radix
-// sort, one histogram pass for all digits, then one scatter pass per digit of up to 13
-// bits: a few linear passes instead of a comparison sort.
+// sort, one histogram pass for all digits, then one scatter pass per digit of up to 9
+// bits: a few linear passes instead of a comparison sort. (13-bit digits meant two
+// passes for a chunk's 26-bit keys but 8192 scatter targets for ~20k keys, nearly every
+// write a cache miss; 512 targets stay in L1, so three passes cost less than two.)
 // `k2`, `p2` and `count` are working buffers.
 void RadixSortPairs(std::vector<uint64_t>* keys, std::vector<uint32_t>* payload, int bits,
                     std::vector<uint64_t>* k2_buffer, std::vector<uint32_t>* p2_buffer,
                     std::vector<uint32_t>* count_buffer) {
-  constexpr int kMaxDigit = 13;
+  constexpr int kMaxDigit = 9;
   const int passes = std::max(1, (bits + kMaxDigit - 1) / kMaxDigit);
   const int digit = (bits + passes - 1) / passes;
   const size_t buckets = size_t{1} << digit, mask = buckets - 1;

@@ -16,45 +16,59 @@ VertexAdjacency BuildAdjacency(const std::vector<Triangle>& triangles, size_t ve
 void BuildAdjacency(const std::vector<Triangle>& triangles, size_t vertex_count,
                     AdjacencyScratch* scratch, VertexAdjacency* out) {
   // Each vertex's neighbours are the edge partners t[i - 1], t[i + 1] of its corners
-  // t[i]: the triangles are listed per vertex (counted, then placed), each vertex's
-  // partners deduplicated with a stamp and sorted.
+  // t[i]: the partners are written straight into per-vertex buckets (counted, then
+  // placed, in one pass over the triangles), and each bucket is sorted and
+  // deduplicated into the output. The result is a sorted set per vertex, so it does not
+  // depend on how it is gathered; one streaming pass over the triangles replaces the
+  // earlier per-vertex gathering through a triangle list and a stamp array (random
+  // reads that made this a large share of the smoothing phase).
   VertexAdjacency& adj = *out;
   std::vector<uint32_t>& start = scratch->start;
   start.assign(vertex_count + 1, 0);
   for (const Triangle& t : triangles) {
     for (uint32_t v : t) {
       assert(v < vertex_count);
-      ++start[v + 1];
+      start[v + 1] += 2;
     }
   }
   for (size_t v = 0; v < vertex_count; ++v) start[v + 1] += start[v];
-  std::vector<uint32_t>& corner = scratch->corner;  // (triangle << 2) | corner index
-  corner.resize(start.back());
+  std::vector<uint32_t>& partner = scratch->partner;
+  partner.resize(start.back());
   std::vector<uint32_t>& fill = scratch->fill;
   fill.assign(start.begin(), start.end() - 1);
-  for (size_t t = 0; t < triangles.size(); ++t) {
-    for (uint32_t i = 0; i < 3; ++i)
-      corner[fill[triangles[t][i]]++] = static_cast<uint32_t>(t << 2 | i);
-  }
-  std::vector<uint32_t>& stamp = scratch->stamp;
-  stamp.assign(vertex_count, UINT32_MAX);
-  adj.offsets.assign(vertex_count + 1, 0);
-  adj.neighbours.clear();
-  adj.neighbours.reserve(2 * start.back());
-  for (size_t v = 0; v < vertex_count; ++v) {
-    const size_t first = adj.neighbours.size();
-    for (uint32_t k = start[v]; k < start[v + 1]; ++k) {
-      const Triangle& t = triangles[corner[k] >> 2];
-      const uint32_t i = corner[k] & 3;
-      for (uint32_t u : {t[(i + 2) % 3], t[(i + 1) % 3]}) {
-        if (stamp[u] == v) continue;
-        stamp[u] = static_cast<uint32_t>(v);
-        adj.neighbours.push_back(u);
-      }
+  for (const Triangle& t : triangles) {
+    for (uint32_t i = 0; i < 3; ++i) {
+      uint32_t* at = partner.data() + fill[t[i]];
+      fill[t[i]] += 2;
+      at[0] = t[(i + 2) % 3];
+      at[1] = t[(i + 1) % 3];
     }
-    std::sort(adj.neighbours.begin() + static_cast<std::ptrdiff_t>(first), adj.neighbours.end());
-    adj.offsets[v + 1] = static_cast<uint32_t>(adj.neighbours.size());
   }
+  adj.offsets.resize(vertex_count + 1);
+  adj.offsets[0] = 0;
+  adj.neighbours.resize(start.back());
+  uint32_t* const dst = adj.neighbours.data();
+  uint32_t written = 0;
+  for (size_t v = 0; v < vertex_count; ++v) {
+    uint32_t* const b = partner.data() + start[v];
+    uint32_t* const e = partner.data() + start[v + 1];
+    if (e - b <= 32) {
+      // Insertion sort: buckets hold about a dozen partners (each twice).
+      for (uint32_t* i = b + 1; i < e; ++i) {
+        const uint32_t x = *i;
+        uint32_t* j = i;
+        for (; j > b && *(j - 1) > x; --j) *j = *(j - 1);
+        *j = x;
+      }
+    } else {
+      std::sort(b, e);
+    }
+    for (uint32_t* i = b; i < e; ++i) {
+      if (i == b || *i != *(i - 1)) dst[written++] = *i;
+    }
+    adj.offsets[v + 1] = written;
+  }
+  adj.neighbours.resize(written);
 }
 
 void LaplacianSmooth(const VertexAdjacency& adjacency, double lambda, int iterations,

@@ -34,7 +34,7 @@ VertexAdjacency BuildAdjacency(const std::vector<Triangle>& triangles, size_t ve
 // Working buffers of BuildAdjacency for a caller that builds many (one per thread);
 // contents meaningless between calls.
 struct AdjacencyScratch {
-  std::vector<uint32_t> start, corner, fill, stamp;
+  std::vector<uint32_t> start, partner, fill;
 };
 
 // The same adjacency into *out (its storage reused), with `scratch`'s buffers.

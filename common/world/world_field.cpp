@@ -67,6 +67,19 @@ struct WorldField::BrickWork {
   std::vector<glm::ivec3> voxel;
   std::vector<uint32_t> list_begin, list_end;
   std::vector<uint32_t> pending_lists;
+  std::vector<uint32_t> near;  // the brick's primitives (World::PrimitivesNear)
+
+  // Empties every list, keeping the storage (a thread reuses one work from brick to
+  // brick: growing a dozen vectors afresh per brick was a visible share of Classify).
+  void Reset(const glm::ivec3& brick_lo, ClassifyStats* brick_stats) {
+    lo = brick_lo;
+    rows = nullptr;
+    stats = brick_stats;
+    for (auto* v : {&px, &py, &pz, &t, &noise}) v->clear();
+    for (auto* v : {&lists, &list_begin, &list_end, &pending_lists, &near}) v->clear();
+    candidates.clear();
+    voxel.clear();
+  }
 
   void Set(const glm::ivec3& world_voxel) {
     const glm::ivec3 l = world_voxel - lo;
@@ -265,11 +278,23 @@ void WorldField::ResolvePending(BrickWork* work) const {
 }
 
 RawBrick WorldField::ClassifyBrick(const glm::ivec3& key, ClassifyStats* stats) const {
+  // This thread's spare work, taken for the call and put back after it (a nested call,
+  // if there ever were one, would find none and make its own).
+  thread_local std::unique_ptr<BrickWork> spare;
+  std::unique_ptr<BrickWork> taken =
+      spare != nullptr ? std::move(spare) : std::make_unique<BrickWork>();
+  BrickWork& work = *taken;
+  work.Reset(key * kBrick, stats);
+  RawBrick brick = ClassifyBrickWith(&work);
+  spare = std::move(taken);
+  return brick;
+}
+
+RawBrick WorldField::ClassifyBrickWith(BrickWork* work_ptr) const {
+  BrickWork& work = *work_ptr;
+  ClassifyStats* stats = work.stats;
   RawBrick brick;
-  BrickWork work;
-  work.lo = key * kBrick;
-  work.stats = stats;
-  std::vector<uint32_t> near;
+  std::vector<uint32_t>& near = work.near;
   world_.PrimitivesNear(VoxelBoxMetres(work.lo, glm::ivec3(kBrick), voxel_size_), &near);
   stats->classified_voxels += uint64_t{kBrick} * kBrick * kBrick;
   if (near.empty()) {

@@ -89,6 +89,8 @@ class WorldField {
   void EvaluateVoxels(const glm::ivec3& lo, size_t cand_begin, size_t cand_end,
                       BrickWork* work) const;
   void ResolvePending(BrickWork* work) const;
+  // ClassifyBrick on a work already Reset to the brick.
+  RawBrick ClassifyBrickWith(BrickWork* work) const;
 
   const World& world_;
   FractalNoise noise_;

@@ -94,6 +94,59 @@ TEST(BoundaryMesh, RandomCavesGiveClosedConformingManifolds) {
   }
 }
 
+TEST(BoundaryMesh, ScratchReusedFromMeshToMeshGivesTheFreshMesh) {
+  // One scratch and one output serve meshes of different sizes in turn (as a chunk
+  // pipeline's do from chunk to chunk): every result equals a fresh call's, so nothing
+  // of an earlier mesh leaks into a later one.
+  Prng rng(7);
+  BoundaryMeshScratch scratch;
+  LatticeMesh reused;
+  std::vector<uint32_t> reused_face;
+  for (int trial = 0; trial < 12; ++trial) {
+    const int n = trial % 3 == 0 ? 16 : 8;
+    const auto r = SurfaceOf(RandomCave(rng, n, 30 + 3 * trial), {n / 2, n / 2, n / 2});
+    const Occupancy occ{&r.final_grid, glm::ivec3(0)};
+    for (bool patch : {true, false}) {
+      BoundaryMeshStats fresh_stats, reused_stats;
+      std::vector<uint32_t> fresh_face;
+      const LatticeMesh fresh = BuildBoundaryMesh(r.faces, occ, patch, &fresh_stats, &fresh_face);
+      BuildBoundaryMesh(r.faces, occ, patch, &reused_stats, &reused_face, &scratch, &reused);
+      EXPECT_EQ(reused.vertices, fresh.vertices) << "trial " << trial;
+      EXPECT_EQ(reused.triangles, fresh.triangles) << "trial " << trial;
+      EXPECT_EQ(reused_face, fresh_face) << "trial " << trial;
+      EXPECT_EQ(reused_stats.tjunctions_split, fresh_stats.tjunctions_split);
+      EXPECT_EQ(reused_stats.alternating_edge_splits, fresh_stats.alternating_edge_splits);
+    }
+  }
+}
+
+TEST(BoundaryMesh, AlternatingEdgesAreSplitPerAirSide) {
+  // Air cells inside the rock meeting along unit edges only: room A's (2, 2, 2) and
+  // (3, 3, 2) along the z edge x = y = 3 from z = 2, and A's (2, 2, 1) and the corridor's
+  // (3, 3, 1) along the one below. Each such edge's ring alternates, so each of its two
+  // air sides gets its own midpoint vertex (copy 16 + c, c naming the air voxel) there
+  // and nowhere else, and the mesh stays a closed manifold. A ring read from the wrong
+  // voxels misses them or finds others.
+  VoxelGrid raw(8, 8, 8, true);
+  raw.FillCube(1, 1, 1, 2, false);  // room A [1,3)^3
+  raw.Set(3, 3, 2, false);          // touches A's (2,2,2) along the z edge x=3, y=3
+  for (const glm::ivec3 v : {glm::ivec3{3, 1, 1}, {4, 1, 1}, {4, 2, 1}, {4, 3, 1}, {3, 3, 1}})
+    raw.Set(v.x, v.y, v.z, false);
+  const auto r = SurfaceOf(raw, {1, 1, 1});
+  ASSERT_TRUE(r.seeded);
+  EXPECT_EQ(r.stats.alternating_edge_splits, 8u);  // each edge once per face on it (4)
+  std::vector<uint8_t> copies;
+  for (const SurfaceVertex& v : r.mesh.vertices) {
+    if (v.copy < kMidpointCopyBase) continue;
+    copies.push_back(v.copy);
+    EXPECT_TRUE(v.key2 == glm::ivec3(6, 6, 3) || v.key2 == glm::ivec3(6, 6, 5));
+  }
+  // Per edge, the air voxels (2, 2, z) and (3, 3, z): c = 0 and c = 3.
+  EXPECT_EQ(copies, (std::vector<uint8_t>{kMidpointCopyBase, kMidpointCopyBase + 3,
+                                          kMidpointCopyBase, kMidpointCopyBase + 3}));
+  EXPECT_TRUE(ValidateMesh(r.mesh.ToMesh()).closed_manifold());
+}
+
 TEST(BoundaryMesh, WithoutPatchingTJunctionsRemain) {
   Prng rng(1);
   const auto patched = SurfaceOf(RandomCave(rng, 16, 30), {8, 8, 8}, true);
