@@ -50,12 +50,21 @@ class CornerIndex {
 
   // Coordinates along `axis` of the corners on the line through p parallel to `axis`,
   // strictly between lo and hi, ascending.
+  // Precondition: p lies in the box (it is a corner). Walks the bitmap with a stride
+  // rather than writing q[axis] and reading q whole per point (a store-forwarding stall
+  // per point).
   void OnLine(const glm::ivec3& p, int axis, int lo, int hi, std::vector<int>* out) const {
     out->clear();
-    glm::ivec3 q = p;
-    for (int c = lo + 1; c < hi; ++c) {
-      q[axis] = c;
-      if (Has(q)) out->push_back(c);
+    if (hi - lo < 2 || bits_.empty()) return;
+    const int c0 = std::max(lo + 1, lo_[axis]), c1 = std::min(hi - 1, hi_[axis]);
+    if (c0 > c1) return;
+    const int64_t stride = axis == 0 ? 1
+                           : axis == 1
+                               ? int64_t{dims_.x}
+                               : static_cast<int64_t>(dims_.x) * static_cast<int64_t>(dims_.y);
+    int64_t i = static_cast<int64_t>(Index(p)) + (c0 - p[axis]) * stride;
+    for (int c = c0; c <= c1; ++c, i += stride) {
+      if ((bits_[static_cast<size_t>(i) >> 6] >> (i & 63)) & 1) out->push_back(c);
     }
   }
 
@@ -194,16 +203,20 @@ class FaceMesher {
     corners_->OnLine(a, axis, std::min(a[axis], b[axis]), std::max(a[axis], b[axis]), &line_);
     if (step < 0) std::reverse(line_.begin(), line_.end());
     size_t next_corner = 0;
+    // Unit steps p -> q = p + dir from a to b, the vectors built whole (no write of one
+    // component through memory followed by a whole read: store forwarding stalls).
+    const glm::ivec3 dir(axis == 0 ? step : 0, axis == 1 ? step : 0, axis == 2 ? step : 0);
+    const int steps = std::abs(d[axis]);
     glm::ivec3 p = a;
-    while (p != b) {
-      glm::ivec3 q = p;
-      q[axis] += step;
+    for (int k = 1; k <= steps; ++k) {
+      const glm::ivec3 q = p + dir;
       int code = -1;
-      if (AlternatingAirSide(f, glm::min(p, q), step > 0 ? q : p, axis, &code)) {
+      if (AlternatingAirSide(f, step > 0 ? p : q, step > 0 ? q : p, axis, &code)) {
         Add(SurfaceVertex{p + q, static_cast<uint8_t>(kMidpointCopyBase + code)}, out);
         ++stats_->alternating_edge_splits;
       }
-      if (q != b && next_corner < line_.size() && line_[next_corner] == q[axis]) {
+      const int qa = a[axis] + k * step;  // q[axis]
+      if (k < steps && next_corner < line_.size() && line_[next_corner] == qa) {
         Add(VertexAt(f, q), out);
         ++stats_->tjunctions_split;
         ++next_corner;
