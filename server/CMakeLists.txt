@@ -8,8 +8,8 @@ find_path(CIVETWEB_INCLUDE_DIR civetweb.h REQUIRED)
 find_library(CIVETWEB_LIBRARY civetweb REQUIRED)
 add_library(cave_server_lib STATIC chunk_cache.cpp histogram.cpp http_listener.cpp metrics.cpp
   prometheus_writer.cpp request_handler.cpp scheduler.cpp server.cpp server_config.cpp
-  server_stats.cpp session.cpp session_registry.cpp structured_log.cpp websocket_endpoint.cpp
-  websocket_session.cpp)
+  server_stats.cpp session.cpp session_registry.cpp structured_log.cpp websocket_codec.cpp
+  websocket_endpoint.cpp)
 target_include_directories(cave_server_lib PUBLIC ${ASIO_INCLUDE_DIR})
 target_compile_definitions(cave_server_lib PUBLIC ASIO_STANDALONE ASIO_NO_DEPRECATED)
 target_link_libraries(cave_server_lib

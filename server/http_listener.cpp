@@ -14,10 +14,10 @@ namespace {
 
 // Two threads for requests: Prometheus scrapes one connection at a time and probes are
 // seconds apart, so two keep a slow scrape from delaying a probe without idle threads.
-// Each WebSocket connection holds one more for its life (websocket_endpoint.h).
+// With /ws two more for upgrades, which hold a thread only for the handshake (the
+// connection then leaves civetweb: websocket_endpoint.h).
 constexpr size_t kRequestThreads = 2;
-// civetweb's WebSocket loop wakes this often to notice a connection we closed.
-constexpr const char* kWebSocketPollMs = "500";
+constexpr size_t kUpgradeThreads = 2;
 // A client that does not send its request within this time is dropped.
 constexpr const char* kRequestTimeoutMs = "5000";
 
@@ -53,15 +53,12 @@ bool HttpListener::Start(const std::string& host, uint16_t port, std::string* er
   }
   const std::string ports = host + ":" + std::to_string(port);
   const std::string threads =
-      std::to_string(kRequestThreads + (routes_.open_websocket ? kMaxWebSocketConnections : 0));
+      std::to_string(kRequestThreads + (routes_.open_websocket ? kUpgradeThreads : 0));
   std::vector<const char*> options = {"listening_ports",     ports.c_str(),
                                       "num_threads",         threads.c_str(),
                                       "request_timeout_ms",  kRequestTimeoutMs,
                                       "enable_keep_alive",   "no",
                                       "static_file_max_age", "0"};
-  if (routes_.open_websocket) {
-    options.insert(options.end(), {"websocket_timeout_ms", kWebSocketPollMs});
-  }
   options.push_back(nullptr);
   mg_callbacks callbacks;
   std::memset(&callbacks, 0, sizeof callbacks);
@@ -84,8 +81,7 @@ bool HttpListener::Start(const std::string& host, uint16_t port, std::string* er
   port_ = static_cast<uint16_t>(bound[0].port);
   mg_set_request_handler(context_, "/", &HttpListener::Handle, this);
   if (routes_.open_websocket) {
-    websocket_ =
-        std::make_unique<WebSocketEndpoint>(routes_.open_websocket, kMaxWebSocketConnections);
+    websocket_ = std::make_unique<WebSocketEndpoint>(routes_.open_websocket);
     websocket_->Attach(context_, "/ws");
   }
   return true;

@@ -15,7 +15,10 @@
 //  - /readyz:  200 "ready" if `not_ready()` is empty, else 503 with that reason
 //              (startup, draining after SIGTERM: readiness).
 //  - /ws:      a WebSocket upgrade, if `open_websocket` is set: the cave protocol for
-//              browsers (protocol.proto, Transport; websocket_endpoint.h);
+//              browsers (protocol.proto, Transport); the upgraded socket is handed to
+//              `open_websocket` (websocket_endpoint.h), so WebSocket connections hold
+//              no civetweb thread and count against the server's max_connections like
+//              TCP ones;
 //  - any other path, if `web_root` is set: the file of that name under web_root
 //              ("/" is index.html), or 404. Only regular files below web_root are
 //              served (no "..", no directory listings, nothing executed).
@@ -48,9 +51,6 @@ class HttpListener {
     std::string web_root;                    // static files; empty: none
     WebSocketEndpoint::Open open_websocket;  // /ws sessions; null: no /ws
   };
-
-  // WebSocket connections served at once (each holds one of civetweb's threads).
-  static constexpr size_t kMaxWebSocketConnections = 64;
 
   explicit HttpListener(Routes routes);
   // Stop().

@@ -155,7 +155,7 @@ int main(int argc, char** argv) {
     http = std::make_unique<cave::HttpListener>(cave::HttpListener::Routes{
         [&server] { return server.MetricsText(); }, [&server] { return server.NotReady(); },
         [&server] { return server.NotAlive(); }, web_root,
-        [&server](cave::WebSocketLink* link) { return server.OpenWebSocket(link); }});
+        [&server](int fd) { return server.OpenWebSocket(fd); }});
     if (!http->Start(http_host, static_cast<uint16_t>(http_port_number), &error)) {
       std::fprintf(stderr, "cave-server: %s\n", error.c_str());
       return 1;

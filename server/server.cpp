@@ -6,6 +6,8 @@
 #include <thread>
 #include <vector>
 
+#include <unistd.h>
+
 #include <spdlog/spdlog.h>
 #include <asio/strand.hpp>
 
@@ -203,14 +205,22 @@ void Server::Accept() {
       });
 }
 
-std::shared_ptr<WebSocketSession> Server::OpenWebSocket(WebSocketLink* link) {
-  if (draining_.load()) return nullptr;
-  auto session = std::make_shared<WebSocketSession>(asio::make_strand(io_), registry_.NextId(),
-                                                    context_, link);
+bool Server::OpenWebSocket(int fd) {
+  if (draining_.load()) return false;
+  asio::ip::tcp::socket socket(asio::make_strand(io_));
+  std::error_code ec;
+  socket.assign(asio::ip::tcp::v4(), fd, ec);
+  if (ec) {
+    spdlog::warn("websocket: cannot adopt the socket: {}", ec.message());
+    ::close(fd);
+    return true;  // fd is gone either way
+  }
+  auto session = std::make_shared<Session>(std::move(socket), registry_.NextId(), context_,
+                                           Transport::kWebSocket);
   session->Start(registry_.Admit(session));
   // A shutdown that began meanwhile may have missed it in ShutdownAll.
   if (draining_.load()) session->BeginShutdown();
-  return session;
+  return true;
 }
 
 void Server::BeginShutdown() {

@@ -28,7 +28,6 @@
 #include "server/server_stats.h"
 #include "server/session.h"
 #include "server/session_registry.h"
-#include "server/websocket_session.h"
 
 namespace cave {
 
@@ -47,11 +46,12 @@ class Server {
   // The bound port (the real one when config.port is 0); valid after Listen.
   uint16_t port() const;
 
-  // A session for a WebSocket connection that reached /ws (http_listener.h), admitted
-  // under max_connections like a TCP one (else it answers SERVER_FULL) and started on
-  // a strand of the I/O threads; `link` must outlive its OnDisconnected. Null once the
-  // shutdown began (the listener then refuses the upgrade). Any thread.
-  std::shared_ptr<WebSocketSession> OpenWebSocket(WebSocketLink* link);
+  // Serves the upgraded WebSocket connection on socket `fd` (websocket_endpoint.h) as a
+  // Session with Transport::kWebSocket on a strand of the I/O threads, admitted under
+  // max_connections together with the TCP ones (else it answers SERVER_FULL). Takes
+  // ownership of fd and returns true; false once the shutdown began (fd is then left to
+  // the caller). Any thread.
+  bool OpenWebSocket(int fd);
 
   // Serves until SIGINT or SIGTERM, shuts down gracefully, and returns the statistics
   // as one line of JSON (ServerStats::Json).

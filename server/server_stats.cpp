@@ -37,8 +37,8 @@ const char* MessageKindName(MessageKind kind) {
 }
 
 const char* BadFrameReasonName(BadFrameReason reason) {
-  static constexpr const char* kNames[] = {"bad_length", "zero_length", "too_large", "truncated",
-                                           "unparsable"};
+  static constexpr const char* kNames[] = {"bad_length", "zero_length", "too_large",
+                                           "truncated",  "unparsable",  "bad_header"};
   return kNames[static_cast<size_t>(reason)];
 }
 

@@ -31,10 +31,18 @@ inline constexpr size_t kMessageKinds = 4;
 const char* MessageKindName(MessageKind kind);  // "hello", "region", "cancel", "ping"
 
 // Why a frame was rejected below the message level (session.h, Reading).
-enum class BadFrameReason { kBadLength, kZeroLength, kTooLarge, kTruncated, kUnparsable };
-inline constexpr size_t kBadFrameReasons = 5;
+enum class BadFrameReason {
+  kBadLength,
+  kZeroLength,
+  kTooLarge,
+  kTruncated,
+  kUnparsable,
+  kBadHeader
+};
+inline constexpr size_t kBadFrameReasons = 6;
 // "bad_length", "zero_length", "too_large", "truncated" (the stream ended inside a
-// frame), "unparsable" (not a ClientMessage).
+// frame), "unparsable" (not a ClientMessage), "bad_header" (a WebSocket frame the
+// protocol refuses: text, fragmented, unmasked, ...).
 const char* BadFrameReasonName(BadFrameReason reason);
 
 // The timed phases of GenerateChunk (ChunkStats::wall); kOther is its canonical encoding

@@ -28,15 +28,25 @@ std::string Ms(uint32_t ms) {
   return std::to_string(ms) + " ms";
 }
 
+// The bytes of a delimited frame's varint length prefix.
+size_t PrefixSize(const std::string& frame) {
+  size_t n = 0;
+  while (n < frame.size() && (static_cast<uint8_t>(frame[n]) & 0x80) != 0) ++n;
+  return n + 1;
+}
+
 }  // namespace
 
-Session::Session(asio::ip::tcp::socket socket, uint64_t id, const SessionContext& context)
+Session::Session(asio::ip::tcp::socket socket, uint64_t id, const SessionContext& context,
+                 Transport transport)
     : socket_(std::move(socket)),
       strand_(socket_.get_executor()),
       timer_(strand_),
       id_(id),
       context_(context),
-      decoder_(context.config->max_frame_bytes) {
+      transport_(transport),
+      decoder_(context.config->max_frame_bytes),
+      ws_decoder_(context.config->max_frame_bytes) {
   accepted_ = last_frame_ = last_write_ = Clock::now();
 }
 
@@ -67,6 +77,7 @@ void Session::Start(bool admitted) {
              {{"connection", self->id_},
               {"peer", peer_ec ? std::string("?")
                                : peer.address().to_string() + ":" + std::to_string(peer.port())},
+              {"transport", self->transport_ == Transport::kTcp ? "tcp" : "websocket"},
               {"admitted", admitted}});
     if (!admitted) {
       self->handler_->OnFatal(p::ErrorCode::kServerFull,
@@ -101,6 +112,15 @@ void Session::Send(p::ServerMessage message) {
   if (const auto* chunk = std::get_if<p::ChunkData>(&message)) {
     frame.head = SerializeChunkFrameHead(*chunk);
     frame.body = chunk->mesh.shared();
+    if (transport_ == Transport::kWebSocket) {
+      // The same message bytes behind a WebSocket header instead of the varint.
+      const size_t prefix = PrefixSize(frame.head);
+      const size_t body = frame.body ? frame.body->size() : 0;
+      frame.head = WebSocketFrameHead(kWebSocketBinary, frame.head.size() - prefix + body) +
+                   frame.head.substr(prefix);
+    }
+  } else if (transport_ == Transport::kWebSocket) {
+    AppendWebSocketFrame(kWebSocketBinary, SerializeServerMessage(message), &frame.head);
   } else {
     AppendFrame(SerializeServerMessage(message), &frame.head);
   }
@@ -162,6 +182,13 @@ void Session::Close() {
   if (closing_ || closed_) return;
   closing_ = true;
   ArmTimer(Clock::now() + std::chrono::milliseconds(context_.config->close_timeout_ms));
+  if (transport_ == Transport::kWebSocket && !send_shut_) {
+    // The closing handshake (RFC 6455, 7.1.2): a close frame after the last message.
+    Frame frame{WebSocketCloseFrame(), nullptr};
+    queued_bytes_ += frame.size();
+    queue_.push_back(std::move(frame));
+    if (!writing_) Write();
+  }
   if (!writing_ && queue_.empty()) {
     std::error_code ignored;
     socket_.shutdown(asio::ip::tcp::socket::shutdown_send, ignored);
@@ -183,7 +210,7 @@ void Session::OnRead(const std::error_code& ec, size_t n) {
   if (closed_) return;
   if (ec == asio::error::eof) {
     peer_eof_ = true;
-    if (!closing_ && decoder_.buffered() > 0) {
+    if (!closing_ && Buffered() > 0) {
       context_.stats->CountBadFrame(BadFrameReason::kTruncated);
       handler_->OnFatal(p::ErrorCode::kBadFrame, "the stream ended inside a frame");
     }
@@ -197,21 +224,62 @@ void Session::OnRead(const std::error_code& ec, size_t n) {
   }
   bytes_in_ += n;
   if (!closing_) {
-    decoder_.Feed(read_buffer_.data(), n);
+    if (transport_ == Transport::kWebSocket) {
+      ws_decoder_.Feed(read_buffer_.data(), n);
+    } else {
+      decoder_.Feed(read_buffer_.data(), n);
+    }
     Decode();
   }
   if (closed_) return;
   if (closing_ || queued_bytes_ < context_.config->max_send_queue_bytes) Read();
 }
 
+size_t Session::Buffered() const {
+  return transport_ == Transport::kWebSocket ? ws_decoder_.buffered() : decoder_.buffered();
+}
+
+WebSocketDecoder::Status Session::NextFrame(std::string* payload, std::string* why,
+                                            uint64_t* announced) {
+  using Ws = WebSocketDecoder::Status;
+  if (transport_ == Transport::kWebSocket) {
+    const Ws status = ws_decoder_.Next(payload);
+    *why = ws_decoder_.why();
+    *announced = ws_decoder_.announced();
+    return status;
+  }
+  *why = "malformed frame length prefix";
+  switch (decoder_.Next(payload)) {
+    case FrameDecoder::Status::kFrame:
+      return Ws::kFrame;
+    case FrameDecoder::Status::kTooLarge:
+      *announced = decoder_.announced();
+      return Ws::kTooLarge;
+    case FrameDecoder::Status::kBadLength:
+      return Ws::kBadFrame;
+    case FrameDecoder::Status::kEmpty:
+      return Ws::kEmpty;
+    case FrameDecoder::Status::kNeedMore:
+      break;
+  }
+  return Ws::kNeedMore;
+}
+
 void Session::Decode() {
+  using Ws = WebSocketDecoder::Status;
   const auto now = Clock::now();
   bool extracted = false;
-  std::string payload;
+  std::string payload, why;
+  uint64_t announced = 0;
   while (!handler_->closed()) {
-    const FrameDecoder::Status status = decoder_.Next(&payload);
-    if (status == FrameDecoder::Status::kNeedMore) break;
-    if (status == FrameDecoder::Status::kFrame) {
+    const Ws status = NextFrame(&payload, &why, &announced);
+    if (status == Ws::kNeedMore) break;
+    if (status == Ws::kControl) continue;
+    if (status == Ws::kClose) {
+      OnPeerClose();
+      break;
+    }
+    if (status == Ws::kFrame) {
       extracted = true;
       last_frame_ = now;
       std::string error;
@@ -221,25 +289,31 @@ void Session::Decode() {
         context_.stats->CountBadFrame(BadFrameReason::kUnparsable);
         handler_->OnBadMessage(error);
       }
-    } else if (status == FrameDecoder::Status::kTooLarge) {
+    } else if (status == Ws::kTooLarge) {
       context_.stats->CountBadFrame(BadFrameReason::kTooLarge);
       handler_->OnFatal(p::ErrorCode::kFrameTooLarge,
-                        "a frame of " + std::to_string(decoder_.announced()) +
-                            " bytes; the limit is " +
+                        "a frame of " + std::to_string(announced) + " bytes; the limit is " +
                             std::to_string(context_.config->max_frame_bytes));
-    } else if (status == FrameDecoder::Status::kBadLength) {
-      context_.stats->CountBadFrame(BadFrameReason::kBadLength);
-      handler_->OnFatal(p::ErrorCode::kBadFrame, "malformed frame length prefix");
+    } else if (status == Ws::kBadFrame) {
+      context_.stats->CountBadFrame(transport_ == Transport::kTcp ? BadFrameReason::kBadLength
+                                                                  : BadFrameReason::kBadHeader);
+      handler_->OnFatal(p::ErrorCode::kBadFrame, why);
     } else {
       context_.stats->CountBadFrame(BadFrameReason::kZeroLength);
       handler_->OnFatal(p::ErrorCode::kBadFrame, "zero-length frame");
     }
   }
-  if (decoder_.buffered() == 0) {
+  if (Buffered() == 0) {
     frame_start_.reset();
   } else if (extracted || !frame_start_) {
     frame_start_ = now;
   }
+}
+
+void Session::OnPeerClose() {
+  // The client ends the conversation: what it asked for is no longer wanted.
+  handler_->OnClosed();
+  Close();
 }
 
 void Session::ArmTimer(Clock::time_point when) {

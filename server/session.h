@@ -1,10 +1,20 @@
 // One client connection: the socket, framing, deadlines and the write queue around a
 // RequestHandler. Everything of a session runs on its strand (the socket's executor).
 //
-// Reading: async reads into a fixed buffer feed a FrameDecoder capped at
-// max_frame_bytes. A bad length prefix or a zero-length frame is BAD_FRAME, a prefix
-// above the cap FRAME_TOO_LARGE (both fatal: the stream cannot be resynchronised); a
-// frame that is not a ClientMessage is BAD_MESSAGE (not fatal). While the write queue
+// Both transports are this class; they differ only in framing (Transport):
+//  - kTcp: protobuf's delimited framing (proto/frame_codec.h);
+//  - kWebSocket: one binary WebSocket frame per message (websocket_codec.h), on a socket
+//    whose upgrade the HTTP listener completed (websocket_endpoint.h). Its own framing
+//    errors (text, fragmented, unmasked or unknown frames) are BAD_FRAME; a close frame
+//    from the client drops the handler's work and is answered with a close frame; pings
+//    and pongs are ignored; every closing below sends a close frame (1000) after the
+//    last message.
+//
+// Reading: async reads into a fixed buffer feed the decoder, capped at max_frame_bytes.
+// A bad length prefix or a zero-length frame is BAD_FRAME, a length above the cap
+// FRAME_TOO_LARGE as soon as the length is read, before any payload is buffered (both
+// fatal: the stream cannot be resynchronised); a frame that is not a ClientMessage is
+// BAD_MESSAGE (not fatal). While the write queue
 // holds max_send_queue_bytes or more, the session stops reading: a client that sends
 // without reading cannot make the server queue answers without bound.
 //
@@ -49,6 +59,7 @@
 #include "server/server_config.h"
 #include "server/server_stats.h"
 #include "server/session_registry.h"
+#include "server/websocket_codec.h"
 
 namespace cave {
 
@@ -61,12 +72,17 @@ struct SessionContext {
   SessionRegistry* registry = nullptr;
 };
 
+// How a session frames its messages (see the top of this file).
+enum class Transport { kTcp, kWebSocket };
+
 class Session : public std::enable_shared_from_this<Session>,
                 public RegisteredSession,
                 private HandlerOutput {
  public:
-  // `socket` must have been accepted with a strand as its executor.
-  Session(asio::ip::tcp::socket socket, uint64_t id, const SessionContext& context);
+  // `socket` must have been accepted with a strand as its executor; for kWebSocket its
+  // upgrade must be complete (the client's next bytes are frames).
+  Session(asio::ip::tcp::socket socket, uint64_t id, const SessionContext& context,
+          Transport transport = Transport::kTcp);
   ~Session() override;
 
   // Starts serving; with `admitted` false it answers SERVER_FULL and closes instead.
@@ -92,6 +108,14 @@ class Session : public std::enable_shared_from_this<Session>,
   void Read();
   void OnRead(const std::error_code& ec, size_t n);
   void Decode();
+  // The next frame from the transport's decoder, in WebSocketDecoder's terms (a TCP
+  // length prefix that is not a varint is kBadFrame); *why for kBadFrame, *announced for
+  // kTooLarge.
+  WebSocketDecoder::Status NextFrame(std::string* payload, std::string* why, uint64_t* announced);
+  // A WebSocket close frame from the client: drop the work, answer it, close.
+  void OnPeerClose();
+  // Bytes of a partial frame the decoder holds.
+  size_t Buffered() const;
   void Write();
   void OnWrite(const std::error_code& ec, size_t n, size_t frames);
   void ArmTimer(Clock::time_point when);
@@ -108,8 +132,10 @@ class Session : public std::enable_shared_from_this<Session>,
   asio::steady_timer timer_;
   const uint64_t id_;
   const SessionContext context_;
+  const Transport transport_;
   std::unique_ptr<RequestHandler> handler_;
-  FrameDecoder decoder_;
+  FrameDecoder decoder_;         // kTcp
+  WebSocketDecoder ws_decoder_;  // kWebSocket
 
   std::array<char, 16 * 1024> read_buffer_;
   bool reading_ = false;   // a read is outstanding

@@ -18,7 +18,7 @@
 namespace cave {
 
 // What the registry needs of a session, whatever its transport (TCP: session.h,
-// WebSocket: websocket_session.h).
+// WebSocket: the same Session with Transport::kWebSocket).
 class RegisteredSession {
  public:
   virtual ~RegisteredSession() = default;

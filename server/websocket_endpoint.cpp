@@ -1,84 +1,92 @@
 #include "server/websocket_endpoint.h"
 
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <utility>
 
 #include <civetweb.h>
 #include <spdlog/spdlog.h>
 
+#include "server/websocket_codec.h"
+
 namespace cave {
 namespace {
 
-// Close status 1000 (normal closure), big endian (RFC 6455, 5.5.1).
-constexpr char kNormalClosure[] = {'\x03', '\xe8'};
-
-class CivetLink : public WebSocketLink {
- public:
-  explicit CivetLink(mg_connection* conn) : conn_(conn) {}
-
-  bool SendBinary(const std::string& payload) override {
-    return mg_websocket_write(conn_, MG_WEBSOCKET_OPCODE_BINARY, payload.data(), payload.size()) >
-           0;
+// The descriptor of the connection `info` describes: the IPv4 TCP socket whose local
+// port is the listener's and whose peer is the client; -1 if there is none.
+int FindSocket(const mg_request_info& info) {
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc/self/fd", ec)) {
+    const std::string name = entry.path().filename().string();
+    char* end = nullptr;
+    const long fd = std::strtol(name.c_str(), &end, 10);
+    if (end == name.c_str() || *end != '\0') continue;
+    sockaddr_in local{}, peer{};
+    socklen_t local_size = sizeof local, peer_size = sizeof peer;
+    if (getsockname(static_cast<int>(fd), reinterpret_cast<sockaddr*>(&local), &local_size) != 0 ||
+        local.sin_family != AF_INET || ntohs(local.sin_port) != info.server_port) {
+      continue;
+    }
+    if (getpeername(static_cast<int>(fd), reinterpret_cast<sockaddr*>(&peer), &peer_size) != 0 ||
+        peer.sin_family != AF_INET || ntohs(peer.sin_port) != info.remote_port) {
+      continue;
+    }
+    char address[INET_ADDRSTRLEN] = "";
+    if (inet_ntop(AF_INET, &peer.sin_addr, address, sizeof address) &&
+        std::string(address) == info.remote_addr) {
+      return static_cast<int>(fd);
+    }
   }
-  void Close() override {
-    mg_websocket_write(conn_, MG_WEBSOCKET_OPCODE_CONNECTION_CLOSE, kNormalClosure,
-                       sizeof kNormalClosure);
-    // For a server connection inside its WebSocket loop this only sets the flag that
-    // ends the loop (at the next frame or read timeout); civetweb then closes it.
-    mg_close_connection(conn_);
-  }
+  return -1;
+}
 
-  std::shared_ptr<WebSocketSession> session;
-
- private:
-  mg_connection* const conn_;
-};
+// Makes `fd` a stand-in that reads end-of-stream at once (one end of a socket pair whose
+// other end is closed). False if the system refused.
+bool ReplaceWithClosedStream(int fd) {
+  int pair[2];
+  if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, pair) != 0) return false;
+  close(pair[1]);
+  const bool ok = dup3(pair[0], fd, O_CLOEXEC) == fd;
+  close(pair[0]);
+  return ok;
+}
 
 }  // namespace
 
-WebSocketEndpoint::WebSocketEndpoint(Open open, size_t max_connections)
-    : open_(std::move(open)), max_(max_connections) {}
+WebSocketEndpoint::WebSocketEndpoint(Open open) : open_(std::move(open)) {}
 
 void WebSocketEndpoint::Attach(mg_context* context, const char* path) {
-  mg_set_websocket_handler(context, path, &OnConnect, &OnReady, &OnData, &OnClose, this);
-}
-
-int WebSocketEndpoint::OnConnect(const mg_connection*, void* self) {
-  auto* endpoint = static_cast<WebSocketEndpoint*>(self);
-  // Counted from OnReady to OnClose (both called exactly when a link exists), so that
-  // a refused or failed handshake cannot unbalance the count. Upgrades racing here may
-  // pass together: civetweb's thread pool is the hard bound.
-  if (endpoint->live_.load() >= endpoint->max_) {
-    spdlog::warn("websocket: refused an upgrade, {} connections open", endpoint->max_);
-    return 1;  // civetweb refuses the upgrade
-  }
-  return 0;
+  mg_set_websocket_handler(context, path, nullptr, &OnReady, &OnData, nullptr, this);
 }
 
 void WebSocketEndpoint::OnReady(mg_connection* conn, void* self) {
   auto* endpoint = static_cast<WebSocketEndpoint*>(self);
-  endpoint->live_.fetch_add(1);
-  auto* link = new CivetLink(conn);  // deleted in OnClose
-  mg_set_user_connection_data(conn, link);
-  link->session = endpoint->open_(link);
-  if (!link->session) link->Close();
+  const mg_request_info* info = mg_get_request_info(conn);
+  const int fd = info ? FindSocket(*info) : -1;
+  const int mine = fd < 0 ? -1 : fcntl(fd, F_DUPFD_CLOEXEC, 0);
+  if (mine < 0 || !ReplaceWithClosedStream(fd)) {
+    if (mine >= 0) close(mine);
+    spdlog::error("websocket: cannot take over the connection's socket");
+    return;  // OnData ends it at its first frame
+  }
+  if (!endpoint->open_(mine)) {
+    const std::string goodbye = WebSocketCloseFrame();
+    [[maybe_unused]] const ssize_t sent = send(mine, goodbye.data(), goodbye.size(), MSG_NOSIGNAL);
+    close(mine);
+  }
 }
 
-int WebSocketEndpoint::OnData(mg_connection* conn, int bits, char* data, size_t size, void*) {
-  auto* link = static_cast<CivetLink*>(mg_get_user_connection_data(conn));
-  if (!link || !link->session) return 0;
-  const int opcode = bits & 0x0f;
-  const bool fin = (bits & 0x80) != 0;
-  return link->session->OnFrame(opcode, fin, data, size) ? 1 : 0;
-}
-
-void WebSocketEndpoint::OnClose(const mg_connection* conn, void* self) {
-  auto* endpoint = static_cast<WebSocketEndpoint*>(self);
-  auto* link = static_cast<CivetLink*>(mg_get_user_connection_data(conn));
-  if (!link) return;
-  if (link->session) link->session->OnDisconnected();  // no link call after this
-  delete link;
-  endpoint->live_.fetch_sub(1);
+int WebSocketEndpoint::OnData(mg_connection*, int, char*, size_t, void*) {
+  // Only reached when the takeover failed, or for frames sent before the 101 answer:
+  // civetweb closes the connection.
+  return 0;
 }
 
 }  // namespace cave

@@ -1,7 +1,8 @@
 // cave-server's /ws from a plain WebSocket client (the npm ws package): the page's
 // transport speaks the same protocol as TCP, with the same answers to bad input
 // (text, empty and oversized frames, garbage, requests before Hello), and the page and
-// the health endpoints come from the same listener.
+// the health endpoints come from the same listener; connections are not bounded by
+// the listener's threads.
 import assert from "node:assert/strict";
 import { after, before, test } from "node:test";
 import { importWeb } from "./browser.mjs";
@@ -102,7 +103,9 @@ test("the page, /healthz and /ws share the listener", async () => {
   assert.equal((await fetch(`${base}/no-such-file`)).status, 404);
 });
 
-test("at most 64 WebSocket connections; the next upgrade is refused until one closes", async () => {
+test("WebSocket connections hold no listener thread: 80 at once are all served", async () => {
+  // The listener has four threads; the connections leave them once upgraded
+  // (server/websocket_endpoint.h) and count only against max_connections (1024 here).
   const url = `ws://127.0.0.1:${server.httpPort}/ws`;
   const connect = () => new Promise((resolve) => {
     const ws = new WebSocket(url);
@@ -111,26 +114,19 @@ test("at most 64 WebSocket connections; the next upgrade is refused until one cl
   });
   const open = [];
   try {
-    // Each one says Hello and gets WorldInfo: all 64 are served, not just accepted.
-    for (let i = 0; i < 64; ++i) {
+    for (let i = 0; i < 80; ++i) {
       const ws = await connect();
       assert.ok(ws, `connection ${i} refused`);
       open.push(ws);
     }
+    // Each one says Hello and gets WorldInfo: all are served, not just accepted.
     const answered = await Promise.all(open.map((ws) => new Promise((resolve) => {
       ws.once("message", (d) => resolve(protocol.decodeServer(Buffer.from(d)).world_info !== null));
       ws.send(protocol.encodeClient({ hello: { protocol_version: 1 } }));
     })));
     assert.ok(answered.every(Boolean));
-    assert.equal(await connect(), null, "the 65th upgrade was accepted");
-    open.pop().close();
-    let again = null;
-    for (let i = 0; i < 50 && !again; ++i) {
-      await new Promise((r) => setTimeout(r, 100));
-      again = await connect();
-    }
-    assert.ok(again, "no place after one closed");
-    open.push(again);
+    // And the HTTP routes still answer meanwhile.
+    assert.equal((await fetch(`http://127.0.0.1:${server.httpPort}/healthz`)).status, 200);
   } finally {
     for (const ws of open) ws.terminate();
   }
