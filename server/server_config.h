@@ -23,7 +23,8 @@ struct ServerConfig {
 
   // Client frames are a Hello, a Cancel, a Ping or a RegionRequest whose held list
   // (about 20 bytes per chunk) is the only thing that grows: 64 KiB holds about 3000
-  // held chunks, and a hostile client cannot make the server buffer more per connection.
+  // held chunks, and a hostile client cannot make the server buffer more per connection
+  // (on TCP and WebSocket alike: a longer frame is refused from its length field).
   uint32_t max_frame_bytes = 64 * 1024;
   // 4096 chunks = a 16 x 16 x 16 block of 16 m chunks (256 m across), far more than a
   // game client can see at once; at ~40 ms per chunk per core it bounds a single
@@ -46,11 +47,13 @@ struct ServerConfig {
   uint32_t handshake_timeout_ms = 5000;
   // Longest wait for a complete frame while the server owes the connection nothing
   // (no open requests, nothing queued), and longest time for any one frame once its
-  // first byte arrived, and longest time without write progress: 60 s is longer than
-  // any sensible keep-alive interval.
+  // first byte arrived (TCP and WebSocket frames alike), and longest time without write
+  // progress: 60 s is longer than any sensible keep-alive interval.
   uint32_t idle_timeout_ms = 60000;
   // Each connection may hold max_send_queue_bytes plus max_chunks_in_flight chunks;
-  // 1024 keeps that, and file descriptors, within a normal machine's budget.
+  // 1024 keeps that, and file descriptors, within a normal machine's budget. TCP and
+  // WebSocket (/ws) connections count together: they cost the same (one socket, one
+  // session), so one budget bounds both, whatever mix the clients use.
   uint32_t max_connections = 1024;
   // Encoded chunks kept for reuse (an average chunk is tens of kB: 256 MiB holds the
   // order of ten thousand, a few hundred metres of cave around the players).

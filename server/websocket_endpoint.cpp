@@ -23,11 +23,13 @@ namespace {
 // port is the listener's and whose peer is the client; -1 if there is none.
 int FindSocket(const mg_request_info& info) {
   std::error_code ec;
-  for (const auto& entry : std::filesystem::directory_iterator("/proc/self/fd", ec)) {
-    const std::string name = entry.path().filename().string();
-    char* end = nullptr;
-    const long fd = std::strtol(name.c_str(), &end, 10);
-    if (end == name.c_str() || *end != '\0') continue;
+  // Increments with an error code: descriptors come and go while other threads run.
+  for (std::filesystem::directory_iterator it("/proc/self/fd", ec), end; !ec && it != end;
+       it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    char* rest = nullptr;
+    const long fd = std::strtol(name.c_str(), &rest, 10);
+    if (rest == name.c_str() || *rest != '\0') continue;
     sockaddr_in local{}, peer{};
     socklen_t local_size = sizeof local, peer_size = sizeof peer;
     if (getsockname(static_cast<int>(fd), reinterpret_cast<sockaddr*>(&local), &local_size) != 0 ||

@@ -4,7 +4,8 @@
 //    grow by the announced size (it never buffers the payload);
 //  - half a frame, then silence: TIMEOUT within the idle timeout, as over TCP;
 //  - WebSocket and TCP connections share max_connections: the one over the limit gets
-//    SERVER_FULL on either transport.
+//    SERVER_FULL on either transport;
+//  - connections that end in any way leave no descriptor, socket or busy thread.
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <poll.h>
@@ -279,6 +280,33 @@ TEST_F(WebSocketLifecycleTest, WebSocketAndTcpConnectionsShareMaxConnections) {
     }
   }
   EXPECT_TRUE(served) << "no place after the WebSocket connection closed";
+}
+
+TEST_F(WebSocketLifecycleTest, ClosedConnectionsLeaveNoDescriptorAndNoWork) {
+  Start();
+  const int baseline_fds = CountOpenFds(server_.pid());
+  ASSERT_GT(baseline_fds, 0);
+  // Each upgrade hands a duplicated socket to the server and a stand-in to the HTTP
+  // library (websocket_endpoint.h): a leak of either shows here. Every third client
+  // ends with a close frame, every third with a bad frame, the rest just hang up.
+  for (int i = 0; i < 12; ++i) {
+    RawWebSocket ws;
+    ASSERT_NO_FATAL_FAILURE(OpenHello(&ws));
+    if (i % 3 == 0) {
+      ASSERT_TRUE(ws.SendBytes(std::string("\x88\x80\x00\x00\x00\x00", 6)));
+      EXPECT_TRUE(ws.WaitForEof(kReceiveTimeout));
+    } else if (i % 3 == 1) {
+      ASSERT_TRUE(ws.SendBytes(RawWebSocket::Frame("text", 0x81)));
+      EXPECT_TRUE(FatalError(&ws, pb::ERROR_CODE_BAD_FRAME));
+    }
+  }
+  const Leftovers left = WaitForCleanup(server_.pid(), baseline_fds, milliseconds(15000));
+  EXPECT_EQ(left.close_wait, 0);
+  EXPECT_LE(left.fds, baseline_fds);
+  // Nothing keeps running for them: neither the HTTP library's threads nor the server's.
+  EXPECT_LT(CpuOver(server_.pid(), milliseconds(2000)), 0.1);
+  const ServerProcess::Stopped stopped = server_.Stop();
+  EXPECT_EQ(stopped.exit_code, 0);
 }
 
 }  // namespace
