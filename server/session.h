@@ -14,9 +14,9 @@
 // A bad length prefix or a zero-length frame is BAD_FRAME, a length above the cap
 // FRAME_TOO_LARGE as soon as the length is read, before any payload is buffered (both
 // fatal: the stream cannot be resynchronised); a frame that is not a ClientMessage is
-// BAD_MESSAGE (not fatal). While the write queue
-// holds max_send_queue_bytes or more, the session stops reading: a client that sends
-// without reading cannot make the server queue answers without bound.
+// BAD_MESSAGE (not fatal). While the write queue holds max_send_queue_bytes or more,
+// the session stops reading: a client that sends without reading cannot make the server
+// queue answers without bound.
 //
 // Deadlines are on whole frames: bytes arriving never extend them.
 //  - handshake: from accept to a complete Hello, handshake_timeout_ms;
