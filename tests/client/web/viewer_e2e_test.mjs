@@ -54,15 +54,22 @@ test("the page streams, checks, welds and draws the spawn region", { timeout: kT
     assert.ok(picture.differingShare > 0.6, `only ${picture.differingShare} of the pixels are not the clear colour`);
     assert.ok(picture.shades >= 12, `only ${picture.shades} shades`);
 
-    // Walk forward for 5 s: frames per second in software rendering (a lower bound).
+    // Walk forward at least 5 s and until 5 m are behind (the page caps a frame's step at
+    // 0.1 s, so on a loaded machine at a few frames per second 5 s cover less; 30 s is
+    // the bound): frames per second in software rendering (a lower bound).
     const start = await page.evaluate(() => ({ frames: window.caveStatus.frames, t: performance.now(),
                                               p: window.caveStatus.position }));
+    const distance = (p) => Math.hypot(...p.map((v, i) => v - start.p[i]));
     await page.keyboard.down("KeyW");
     await new Promise((r) => setTimeout(r, 5000));
+    for (let waited = 5000; waited < 30000; waited += 250) {
+      if (distance(await page.evaluate(() => window.caveStatus.position)) > 5) break;
+      await new Promise((r) => setTimeout(r, 250));
+    }
     await page.keyboard.up("KeyW");
     const end = await page.evaluate(() => ({ frames: window.caveStatus.frames, t: performance.now(),
                                             p: window.caveStatus.position, s: window.caveStatus }));
-    const walked = Math.hypot(...end.p.map((v, i) => v - start.p[i]));
+    const walked = distance(end.p);
     assert.ok(walked > 5, `walked ${walked} m`);
     const fps = ((end.frames - start.frames) * 1000) / (end.t - start.t);
     console.log(`figures: first picture ${s.firstPictureMs} ms, spawn region complete ${s.spawnCompleteMs} ms ` +
