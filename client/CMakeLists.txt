@@ -12,7 +12,7 @@ add_library(cave_render STATIC
   render/scene.cpp
   render/shading.cpp
   render/shadow_map.cpp)
-target_link_libraries(cave_render PUBLIC cave_mesh cave_noise glm::glm PRIVATE PNG::PNG)
+target_link_libraries(cave_render PUBLIC cave_base cave_mesh cave_noise glm::glm PRIVATE PNG::PNG)
 add_dependencies(cave_render cave_layers)
 
 # The commands and the stream client. One source a line.

@@ -19,33 +19,33 @@ std::string Hex(uint64_t v) {
 
 }  // namespace
 
-std::string CheckChunk(const protocol::ChunkData& chunk, const protocol::WorldInfo& world,
-                       std::string* kind, ChunkMesh* decoded, ChunkCheckInfo* info) {
+Status CheckChunk(const protocol::ChunkData& chunk, const protocol::WorldInfo& world,
+                  std::string* kind, ChunkMesh* decoded, ChunkCheckInfo* info) {
   std::string tag, why;
   const std::string name = "chunk " + chunk.key.ToString();
   uint32_t version = 0;
-  std::string error;
   ChunkCheckInfo figures;
   // Raw is checked in place; any other encoding is decoded to canonical bytes first.
-  std::optional<std::string> unpacked;
+  std::optional<Expected<std::string>> unpacked;
   if (chunk.encoding != MeshEncoding::kRaw) {
     const auto t0 = std::chrono::steady_clock::now();
-    unpacked = DecodeMesh(chunk.mesh.str(), chunk.encoding, &error);
+    unpacked = DecodeMesh(chunk.mesh.str(), chunk.encoding);
     figures.decode_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
-  const std::string& canonical = unpacked ? *unpacked : chunk.mesh.str();
-  if (chunk.encoding != MeshEncoding::kRaw && !unpacked) {
+  const std::string& canonical = unpacked && *unpacked ? **unpacked : chunk.mesh.str();
+  if (unpacked && !*unpacked) {
     tag = "decode";
-    why = name + " does not decode from " + MeshEncodingName(chunk.encoding) + ": " + error;
+    why = name + " does not decode from " + MeshEncodingName(chunk.encoding) + ": " +
+          unpacked->error();
   } else if (const uint64_t actual = HashBytes(canonical); actual != chunk.hash) {
     figures.canonical_bytes = canonical.size();
     tag = "hash";
     why = name + ": hash " + Hex(chunk.hash) + " does not match its bytes (" + Hex(actual) + ")";
-  } else if (std::optional<ChunkMesh> mesh = DecodeChunk(canonical, &version, &error); !mesh) {
+  } else if (Expected<ChunkMesh> mesh = DecodeChunk(canonical, &version); !mesh) {
     figures.canonical_bytes = canonical.size();
     tag = "decode";
-    why = name + " does not decode: " + error;
+    why = name + " does not decode: " + mesh.error();
   } else {
     figures.canonical_bytes = canonical.size();
     figures.triangles = mesh->triangles.size();
@@ -63,7 +63,8 @@ std::string CheckChunk(const protocol::ChunkData& chunk, const protocol::WorldIn
   }
   if (kind) *kind = tag;
   if (info) *info = figures;
-  return why;
+  if (!why.empty()) return Unexpected(std::move(why));
+  return OkStatus();
 }
 
 }  // namespace cave

@@ -11,6 +11,7 @@
 
 #include <string>
 
+#include "common/base/expected.h"
 #include "common/chunk/chunk_mesh.h"
 #include "common/protocol/messages.h"
 
@@ -29,13 +30,13 @@ inline double DecodeRate(uint64_t canonical_bytes, double seconds) {
   return seconds > 0 ? static_cast<double>(canonical_bytes) / seconds / 1e6 : 0.0;
 }
 
-// What is wrong with `chunk` for a server announcing `world`: "" if nothing, else a
-// reason naming the chunk. `kind` (if non-null) gets a short tag for counting:
+// Whether `chunk` is right for a server announcing `world`: OkStatus, or a reason naming
+// the chunk. `kind` (if non-null) gets a short tag for counting:
 // "hash", "decode" (the wire encoding or the canonical bytes do not decode) or "header"
 // ("" if fine). `decoded` (if non-null) receives the decoded mesh when the chunk passes, so a
 // caller that keeps it does not decode twice; `info` (if non-null) the figures above.
-std::string CheckChunk(const protocol::ChunkData& chunk, const protocol::WorldInfo& world,
-                       std::string* kind = nullptr, ChunkMesh* decoded = nullptr,
-                       ChunkCheckInfo* info = nullptr);
+Status CheckChunk(const protocol::ChunkData& chunk, const protocol::WorldInfo& world,
+                  std::string* kind = nullptr, ChunkMesh* decoded = nullptr,
+                  ChunkCheckInfo* info = nullptr);
 
 }  // namespace cave

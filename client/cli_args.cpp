@@ -16,30 +16,27 @@ void CliArgs::AddSwitch(const std::string& name, const std::string& help) {
   order_.emplace_back(name, Spec{false, help});
 }
 
-bool CliArgs::Parse(int argc, char** argv, int first, std::string* error) {
+Status CliArgs::Parse(int argc, char** argv, int first) {
   for (int i = first; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg.rfind("--", 0) != 0) {
-      *error = "unexpected argument '" + arg + "'";
-      return false;
+      return Unexpected("unexpected argument '" + arg + "'");
     }
     const std::string name = arg.substr(2);
     const auto it = specs_.find(name);
     if (it == specs_.end()) {
-      *error = "unknown flag '" + arg + "'";
-      return false;
+      return Unexpected("unknown flag '" + arg + "'");
     }
     if (!it->second.takes_value) {
       values_[name] = "";
       continue;
     }
     if (i + 1 >= argc) {
-      *error = "flag '" + arg + "' needs a value";
-      return false;
+      return Unexpected("flag '" + arg + "' needs a value");
     }
     values_[name] = argv[++i];
   }
-  return true;
+  return OkStatus();
 }
 
 std::optional<std::string> CliArgs::Value(const std::string& name) const {
@@ -48,55 +45,38 @@ std::optional<std::string> CliArgs::Value(const std::string& name) const {
   return it->second;
 }
 
-bool CliArgs::GetInt(const std::string& name, int fallback, int* out, std::string* error) const {
+Expected<int> CliArgs::GetInt(const std::string& name, int fallback) const {
   const auto v = Value(name);
-  if (!v) {
-    *out = fallback;
-    return true;
-  }
+  if (!v) return fallback;
   int value = 0;
   const auto [ptr, ec] = std::from_chars(v->data(), v->data() + v->size(), value);
   if (ec != std::errc() || ptr != v->data() + v->size()) {
-    *error = "--" + name + " expects a whole number, got '" + *v + "'";
-    return false;
+    return Unexpected("--" + name + " expects a whole number, got '" + *v + "'");
   }
-  *out = value;
-  return true;
+  return value;
 }
 
-bool CliArgs::GetUint64(const std::string& name, uint64_t fallback, uint64_t* out,
-                        std::string* error) const {
+Expected<uint64_t> CliArgs::GetUint64(const std::string& name, uint64_t fallback) const {
   const auto v = Value(name);
-  if (!v) {
-    *out = fallback;
-    return true;
-  }
+  if (!v) return fallback;
   uint64_t value = 0;
   const auto [ptr, ec] = std::from_chars(v->data(), v->data() + v->size(), value);
   if (ec != std::errc() || ptr != v->data() + v->size()) {
-    *error = "--" + name + " expects a non-negative whole number, got '" + *v + "'";
-    return false;
+    return Unexpected("--" + name + " expects a non-negative whole number, got '" + *v + "'");
   }
-  *out = value;
-  return true;
+  return value;
 }
 
-bool CliArgs::GetDouble(const std::string& name, double fallback, double* out,
-                        std::string* error) const {
+Expected<double> CliArgs::GetDouble(const std::string& name, double fallback) const {
   const auto v = Value(name);
-  if (!v) {
-    *out = fallback;
-    return true;
-  }
+  if (!v) return fallback;
   // strtod accepts "inf"/"nan"; both are rejected below.
   char* end = nullptr;
   const double value = std::strtod(v->c_str(), &end);
   if (v->empty() || end != v->c_str() + v->size() || !std::isfinite(value)) {
-    *error = "--" + name + " expects a finite number, got '" + *v + "'";
-    return false;
+    return Unexpected("--" + name + " expects a finite number, got '" + *v + "'");
   }
-  *out = value;
-  return true;
+  return value;
 }
 
 std::string CliArgs::Help() const {
@@ -109,20 +89,14 @@ std::string CliArgs::Help() const {
   return out;
 }
 
-bool CliArgs::GetEncoding(const std::string& name, MeshEncoding fallback, MeshEncoding* out,
-                          std::string* error) const {
+Expected<MeshEncoding> CliArgs::GetEncoding(const std::string& name, MeshEncoding fallback) const {
   const std::optional<std::string> v = Value(name);
-  if (!v) {
-    *out = fallback;
-    return true;
-  }
+  if (!v) return fallback;
   const std::optional<MeshEncoding> e = MeshEncodingFromName(*v);
   if (!e) {
-    *error = "--" + name + " must be raw or meshopt, not '" + *v + "'";
-    return false;
+    return Unexpected("--" + name + " must be raw or meshopt, not '" + *v + "'");
   }
-  *out = *e;
-  return true;
+  return *e;
 }
 
 }  // namespace cave

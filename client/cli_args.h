@@ -5,11 +5,13 @@
 // Thread safety: none needed (used from main only).
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "common/base/expected.h"
 #include "common/chunk/chunk_codec.h"
 
 namespace cave {
@@ -20,21 +22,21 @@ class CliArgs {
   void AddValue(const std::string& name, const std::string& help);
   void AddSwitch(const std::string& name, const std::string& help);
 
-  // Parses argv[first..argc). On failure returns false and sets *error.
-  bool Parse(int argc, char** argv, int first, std::string* error);
+  // Parses argv[first..argc). On failure (an unexpected argument, an unknown flag, a
+  // missing value) returns the reason, naming the argument.
+  Status Parse(int argc, char** argv, int first);
 
   bool Has(const std::string& name) const { return values_.count(name) != 0; }
   std::optional<std::string> Value(const std::string& name) const;
 
-  // Typed getters: `fallback` if the flag is absent; false with *error if present but
-  // malformed (not a whole number / finite number).
-  bool GetInt(const std::string& name, int fallback, int* out, std::string* error) const;
-  bool GetDouble(const std::string& name, double fallback, double* out, std::string* error) const;
-  bool GetUint64(const std::string& name, uint64_t fallback, uint64_t* out,
-                 std::string* error) const;
+  // Typed getters: the flag's value, `fallback` if the flag is absent; if present but
+  // malformed (not a whole number / finite number), a reason naming the flag and value
+  // ("--threads expects a whole number, got 'x'").
+  Expected<int> GetInt(const std::string& name, int fallback) const;
+  Expected<double> GetDouble(const std::string& name, double fallback) const;
+  Expected<uint64_t> GetUint64(const std::string& name, uint64_t fallback) const;
   // A mesh encoding by name (MeshEncodingName: raw, meshopt).
-  bool GetEncoding(const std::string& name, MeshEncoding fallback, MeshEncoding* out,
-                   std::string* error) const;
+  Expected<MeshEncoding> GetEncoding(const std::string& name, MeshEncoding fallback) const;
 
   // "  --name VALUE   help" lines for usage text.
   std::string Help() const;

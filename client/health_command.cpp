@@ -60,28 +60,34 @@ int RunHealthCommand(int argc, char** argv, int first) {
   args.AddValue("server", "HOST:PORT of a cave-server (required)");
   args.AddValue("timeout-ms", "deadline for the whole check in milliseconds (2000)");
   args.AddSwitch("help", "show this help");
-  std::string error;
-  if (!args.Parse(argc, argv, first, &error)) return Usage(error + " (see --help)");
+  if (const Status parsed = args.Parse(argc, argv, first); !parsed) {
+    return Usage(parsed.error() + " (see --help)");
+  }
   if (args.Has("help")) {
     std::printf("usage: cave-client health --server HOST:PORT [FLAGS]\n\n%s", args.Help().c_str());
     return 0;
   }
   const auto server = args.Value("server");
   if (!server) return Usage("--server HOST:PORT is required");
-  std::string host;
-  uint16_t port = 0;
-  if (!ParseHostPort(*server, &host, &port, &error)) return Usage(error);
-  int timeout_ms = kDefaultTimeoutMs;
-  if (!args.GetInt("timeout-ms", kDefaultTimeoutMs, &timeout_ms, &error)) return Usage(error);
+  const Expected<HostPort> address = ParseHostPort(*server);
+  if (!address) return Usage(address.error());
+  const Expected<int> timeout_ms_flag = args.GetInt("timeout-ms", kDefaultTimeoutMs);
+  if (!timeout_ms_flag) return Usage(timeout_ms_flag.error());
+  const int timeout_ms = *timeout_ms_flag;
   if (timeout_ms < 1 || timeout_ms > kMaxTimeoutMs) {
     return Usage("--timeout-ms must be in [1, " + std::to_string(kMaxTimeoutMs) + "]");
   }
   const auto deadline = Clock::now() + milliseconds(timeout_ms);
 
   StreamClient client;
-  if (!client.Connect(host, port, Left(deadline), &error)) return Unhealthy(*server, error);
-  if (!client.Send(p::Hello{p::kProtocolVersion, "cave-client health"}, Left(deadline), &error)) {
-    return Unhealthy(*server, "sending Hello: " + error);
+  if (const Status connected = client.Connect(address->host, address->port, Left(deadline));
+      !connected) {
+    return Unhealthy(*server, connected.error());
+  }
+  if (const Status sent =
+          client.Send(p::Hello{p::kProtocolVersion, "cave-client health"}, Left(deadline));
+      !sent) {
+    return Unhealthy(*server, "sending Hello: " + sent.error());
   }
   StreamClient::Received r = client.Receive(Left(deadline));
   if (r.status != StreamClient::Status::kOk) return Unhealthy(*server, "no WorldInfo: " + r.error);
@@ -97,8 +103,8 @@ int RunHealthCommand(int argc, char** argv, int first) {
   // A nonce that differs between runs, so that a Pong cannot be a stale or canned
   // answer; the clock suffices (nothing here needs unpredictability).
   const uint64_t nonce = static_cast<uint64_t>(Clock::now().time_since_epoch().count()) | 1;
-  if (!client.Send(p::Ping{nonce}, Left(deadline), &error)) {
-    return Unhealthy(*server, "sending Ping: " + error);
+  if (const Status sent = client.Send(p::Ping{nonce}, Left(deadline)); !sent) {
+    return Unhealthy(*server, "sending Ping: " + sent.error());
   }
   r = client.Receive(Left(deadline));
   if (r.status != StreamClient::Status::kOk) return Unhealthy(*server, "no Pong: " + r.error);

@@ -27,17 +27,17 @@ int RunInfoCommand(int argc, char** argv, int first) {
   CliArgs args;
   args.AddValue("world", "default | FILE: the built-in world or a text-format spec (default)");
   args.AddSwitch("help", "show this help");
-  std::string error;
-  if (!args.Parse(argc, argv, first, &error)) return Fail(error + " (see --help)");
+  if (const Status parsed = args.Parse(argc, argv, first); !parsed) {
+    return Fail(parsed.error() + " (see --help)");
+  }
   if (args.Has("help")) {
     std::printf("usage: cave-client info [FLAGS]\n\n%s", args.Help().c_str());
     return 0;
   }
-  const std::optional<WorldSpec> spec =
-      LoadWorldSpec(args.Value("world").value_or("default"), &error);
-  if (!spec) return Fail(error);
-  const std::optional<World> world = World::Build(*spec, &error);
-  if (!world) return Fail(error);
+  const Expected<WorldSpec> spec = LoadWorldSpec(args.Value("world").value_or("default"));
+  if (!spec) return Fail(spec.error());
+  const Expected<World> world = World::Build(*spec);
+  if (!world) return Fail(world.error());
 
   size_t chambers = 0;
   for (const WorldPrimitive& p : world->primitives()) chambers += p.chamber ? 1 : 0;

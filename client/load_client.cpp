@@ -93,16 +93,15 @@ class Session {
   }
 
   bool Open() {
-    std::string error;
-    if (!client_.Connect(o_.host, o_.port, kConnectTimeout, &error)) {
-      Error("connect", error);
+    if (const Status connected = client_.Connect(o_.host, o_.port, kConnectTimeout); !connected) {
+      Error("connect", connected.error());
       return false;
     }
-    std::optional<p::WorldInfo> info =
-        Handshake(&client_, "cave-client load", kConnectTimeout, &error, o_.encoding);
+    Expected<p::WorldInfo> info =
+        Handshake(&client_, "cave-client load", kConnectTimeout, o_.encoding);
     AccountBytes();
     if (!info) {
-      Error("handshake", error);
+      Error("handshake", info.error());
       client_.Close();
       return false;
     }
@@ -183,10 +182,9 @@ class Session {
     if (view.keys == last_keys_) return true;
     ++next_id_;
     last_keys_ = view.keys;
-    std::string error;
     for (const uint32_t id : requests_.CancelAll()) {
-      if (!client_.Send(p::Cancel{id}, kConnectTimeout, &error)) {
-        Error("send", error);
+      if (const Status sent = client_.Send(p::Cancel{id}, kConnectTimeout); !sent) {
+        Error("send", sent.error());
         return false;
       }
       ++c_->cancels;
@@ -210,15 +208,15 @@ class Session {
       held.resize(cap);
     }
     for (const ChunkKey& k : held) view.request.held.push_back({k, held_.at(k)});
-    std::optional<RegionReceiver> receiver =
-        RegionReceiver::Create(view.request, *world_, kMaxViewChunks, &error);
+    Expected<RegionReceiver> receiver =
+        RegionReceiver::Create(view.request, *world_, kMaxViewChunks);
     if (!receiver) {
-      Error("request", "cannot request the view region: " + error);
+      Error("request", "cannot request the view region: " + receiver.error());
       return false;
     }
     const auto sent = Clock::now();
-    if (!client_.Send(view.request, kConnectTimeout, &error)) {
-      Error("send", error);
+    if (const Status sent_request = client_.Send(view.request, kConnectTimeout); !sent_request) {
+      Error("send", sent_request.error());
       return false;
     }
     requests_.Sent(std::move(*receiver), sent);

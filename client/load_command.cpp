@@ -72,8 +72,9 @@ int RunLoadCommand(int argc, char** argv, int first) {
   args.AddValue("json", "write the report as JSON");
   args.AddValue("plot", "draw region latency over time to a PNG file");
   args.AddSwitch("help", "show this help");
-  std::string error;
-  if (!args.Parse(argc, argv, first, &error)) return Usage(error + " (see --help)");
+  if (const Status parsed = args.Parse(argc, argv, first); !parsed) {
+    return Usage(parsed.error() + " (see --help)");
+  }
   if (args.Has("help")) {
     std::printf("usage: cave-client load --server HOST:PORT --clients N --duration S [FLAGS]\n%s",
                 args.Help().c_str());
@@ -85,17 +86,25 @@ int RunLoadCommand(int argc, char** argv, int first) {
     return Usage("--clients N and --duration S are required");
   }
   LoadClientOptions base;
-  if (!ParseHostPort(*server, &base.host, &base.port, &error)) return Usage(error);
-  int clients = 0;
-  double duration = 0;
-  uint64_t seed = 1;
-  if (!args.GetInt("clients", 0, &clients, &error) ||
-      !args.GetDouble("duration", 0, &duration, &error) ||
-      !args.GetUint64("seed", 1, &seed, &error) ||
-      !args.GetDouble("radius", 24, &base.radius, &error) ||
-      !args.GetEncoding("encoding", MeshEncoding::kMeshopt, &base.encoding, &error)) {
-    return Usage(error);
-  }
+  const Expected<HostPort> address = ParseHostPort(*server);
+  if (!address) return Usage(address.error());
+  base.host = address->host;
+  base.port = address->port;
+  const Expected<int> clients_flag = args.GetInt("clients", 0);
+  if (!clients_flag) return Usage(clients_flag.error());
+  const int clients = *clients_flag;
+  const Expected<double> duration_flag = args.GetDouble("duration", 0);
+  if (!duration_flag) return Usage(duration_flag.error());
+  const double duration = *duration_flag;
+  const Expected<uint64_t> seed_flag = args.GetUint64("seed", 1);
+  if (!seed_flag) return Usage(seed_flag.error());
+  const uint64_t seed = *seed_flag;
+  const Expected<double> radius_flag = args.GetDouble("radius", 24);
+  if (!radius_flag) return Usage(radius_flag.error());
+  base.radius = *radius_flag;
+  const Expected<MeshEncoding> encoding_flag = args.GetEncoding("encoding", MeshEncoding::kMeshopt);
+  if (!encoding_flag) return Usage(encoding_flag.error());
+  base.encoding = *encoding_flag;
   if (clients < 1 || clients > kMaxLoadClients) return Usage("--clients must be in 1..1024");
   if (!(duration > 0 && duration <= kMaxLoadSeconds)) {
     return Usage("--duration must be in (0, 3600]");
@@ -248,8 +257,9 @@ int RunLoadCommand(int argc, char** argv, int first) {
   }
   if (auto path = args.Value("plot")) {
     const std::string title = std::to_string(clients) + " clients, " + MovePatternName(*pattern);
-    if (!WritePng(PlotLatency(region, rg.p, seconds, title), *path, &error)) {
-      std::fprintf(stderr, "cave-client load: %s\n", error.c_str());
+    if (const Status written = WritePng(PlotLatency(region, rg.p, seconds, title), *path);
+        !written) {
+      std::fprintf(stderr, "cave-client load: %s\n", written.error().c_str());
       status = 1;
     }
   }

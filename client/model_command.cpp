@@ -46,22 +46,20 @@ int Fail(const std::string& message) {
   return 2;
 }
 
-bool ParseParams(const CliArgs& args, ModelParams* p, std::string* error) {
+Status ParseParams(const CliArgs& args, ModelParams* p) {
   if (auto f = args.Value("foundation")) {
     if (*f == "sphere") {
       p->foundation = FoundationKind::kSphere;
     } else if (*f == "box") {
       p->foundation = FoundationKind::kBox;
     } else {
-      *error = "--foundation must be sphere or box, got '" + *f + "'";
-      return false;
+      return Unexpected("--foundation must be sphere or box, got '" + *f + "'");
     }
   }
   if (auto k = args.Value("noise")) {
     const auto kind = ParseNoiseKind(*k);
     if (!kind) {
-      *error = "--noise must be perlin or simplex, got '" + *k + "'";
-      return false;
+      return Unexpected("--noise must be perlin or simplex, got '" + *k + "'");
     }
     p->noise.kind = *kind;
   }
@@ -71,35 +69,42 @@ bool ParseParams(const CliArgs& args, ModelParams* p, std::string* error) {
     } else if (*w == "area") {
       p->normals = NormalWeighting::kArea;
     } else {
-      *error = "--normals must be inverse-area or area, got '" + *w + "'";
-      return false;
+      return Unexpected("--normals must be inverse-area or area, got '" + *w + "'");
     }
   }
-  if (!args.GetInt("depth", p->depth, &p->depth, error) ||
-      !args.GetDouble("frequency", p->noise.frequency, &p->noise.frequency, error) ||
-      !args.GetInt("octaves", p->noise.octaves, &p->noise.octaves, error) ||
-      !args.GetDouble("bias", p->bias, &p->bias, error) ||
-      !args.GetUint64("seed", p->noise.seed, &p->noise.seed, error) ||
-      !args.GetInt("smooth-iterations", p->smooth_iterations, &p->smooth_iterations, error) ||
-      !args.GetDouble("lambda", p->lambda, &p->lambda, error)) {
-    return false;
-  }
+  const Expected<int> depth = args.GetInt("depth", p->depth);
+  if (!depth) return Unexpected(depth.error());
+  p->depth = *depth;
+  const Expected<double> frequency = args.GetDouble("frequency", p->noise.frequency);
+  if (!frequency) return Unexpected(frequency.error());
+  p->noise.frequency = *frequency;
+  const Expected<int> octaves = args.GetInt("octaves", p->noise.octaves);
+  if (!octaves) return Unexpected(octaves.error());
+  p->noise.octaves = *octaves;
+  const Expected<double> bias = args.GetDouble("bias", p->bias);
+  if (!bias) return Unexpected(bias.error());
+  p->bias = *bias;
+  const Expected<uint64_t> seed = args.GetUint64("seed", p->noise.seed);
+  if (!seed) return Unexpected(seed.error());
+  p->noise.seed = *seed;
+  const Expected<int> smooth_iterations = args.GetInt("smooth-iterations", p->smooth_iterations);
+  if (!smooth_iterations) return Unexpected(smooth_iterations.error());
+  p->smooth_iterations = *smooth_iterations;
+  const Expected<double> lambda = args.GetDouble("lambda", p->lambda);
+  if (!lambda) return Unexpected(lambda.error());
+  p->lambda = *lambda;
   p->patch = !args.Has("no-patch");
 
   if (auto v = args.Value("view"); v && *v != "cutaway" && *v != "inside") {
-    *error = "--view must be cutaway or inside, got '" + *v + "'";
-    return false;
+    return Unexpected("--view must be cutaway or inside, got '" + *v + "'");
   }
-  if (auto problem = CheckModelParams(*p)) {
-    *error = *problem;
-    return false;
-  }
+  if (Status problem = CheckModelParams(*p); !problem) return problem;
   // After the check, so that the depth is known to be sane.
   if (args.Has("stalactites")) {
     p->speleothems =
         DefaultSpeleothemParams(static_cast<double>(1 << (p->depth - 1)), p->noise.seed);
   }
-  return true;
+  return OkStatus();
 }
 
 nlohmann::ordered_json StatsJson(const ModelParams& p, const ModelStats& s, const MeshReport& r) {
@@ -154,14 +159,15 @@ nlohmann::ordered_json StatsJson(const ModelParams& p, const ModelStats& s, cons
 
 int RunModelCommand(int argc, char** argv, int first) {
   CliArgs args = ModelFlags();
-  std::string error;
-  if (!args.Parse(argc, argv, first, &error)) return Fail(error + " (see --help)");
+  if (const Status parsed = args.Parse(argc, argv, first); !parsed) {
+    return Fail(parsed.error() + " (see --help)");
+  }
   if (args.Has("help")) {
     std::printf("usage: cave-client model [FLAGS]\n\n%s", args.Help().c_str());
     return 0;
   }
   ModelParams params;
-  if (!ParseParams(args, &params, &error)) return Fail(error);
+  if (const Status parsed = ParseParams(args, &params); !parsed) return Fail(parsed.error());
   const bool quiet = args.Has("quiet");
 
   const CaveModel model = GenerateModel(params);
@@ -190,8 +196,8 @@ int RunModelCommand(int argc, char** argv, int first) {
   }
   int status = 0;
   if (auto out = args.Value("out")) {
-    if (!WriteMesh(model.mesh, *out, &error)) {
-      std::fprintf(stderr, "cave-client model: %s\n", error.c_str());
+    if (const Status written = WriteMesh(model.mesh, *out); !written) {
+      std::fprintf(stderr, "cave-client model: %s\n", written.error().c_str());
       status = 1;
     } else if (!quiet) {
       std::printf("  wrote %s\n", out->c_str());
@@ -220,8 +226,8 @@ int RunModelCommand(int argc, char** argv, int first) {
     } else {
       options.camera = CutawayCamera(model.mesh);
     }
-    if (!WritePng(RenderMesh(model.mesh, options), *path, &error)) {
-      std::fprintf(stderr, "cave-client model: %s\n", error.c_str());
+    if (const Status written = WritePng(RenderMesh(model.mesh, options), *path); !written) {
+      std::fprintf(stderr, "cave-client model: %s\n", written.error().c_str());
       status = 1;
     } else if (!quiet) {
       std::printf("  wrote %s\n", path->c_str());

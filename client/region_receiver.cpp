@@ -24,14 +24,10 @@ bool RegionReceiver::Outcome::violation() const {
   }
 }
 
-std::optional<RegionReceiver> RegionReceiver::Create(const p::RegionRequest& request,
-                                                     const p::WorldInfo& world, uint64_t max_chunks,
-                                                     std::string* error) {
+Expected<RegionReceiver> RegionReceiver::Create(const p::RegionRequest& request,
+                                                const p::WorldInfo& world, uint64_t max_chunks) {
   p::RegionChunks chunks = p::ChunksOfRequest(request, world, max_chunks);
-  if (!chunks.ok()) {
-    *error = chunks.message;
-    return std::nullopt;
-  }
+  if (!chunks.ok()) return Unexpected(chunks.message);
   std::set<ChunkKey> region(chunks.keys.begin(), chunks.keys.end());
   size_t held = 0;
   for (const p::HeldChunk& h : request.held) held += region.count(h.key);
@@ -63,8 +59,8 @@ RegionReceiver::Outcome RegionReceiver::OnChunk(const p::ChunkData& chunk, Chunk
   if (slot->second) return {Event::kDuplicate, name + " was sent twice", "duplicate"};
   ++received_;
   std::string kind;
-  if (std::string why = CheckChunk(chunk, world_, &kind, decoded, info); !why.empty()) {
-    return {Event::kBadChunk, std::move(why), std::move(kind)};
+  if (Status checked = CheckChunk(chunk, world_, &kind, decoded, info); !checked) {
+    return {Event::kBadChunk, checked.error(), std::move(kind)};
   }
   slot->second = true;
   return {Event::kChunk, "", ""};

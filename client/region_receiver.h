@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "client/chunk_check.h"
+#include "common/base/expected.h"
 #include "common/chunk/chunk_key.h"
 #include "common/chunk/chunk_mesh.h"
 #include "common/protocol/messages.h"
@@ -63,10 +64,9 @@ class RegionReceiver {
   // The receiver of `request` as sent to a server announcing `world`, enumerating at
   // most `max_chunks` chunks (the client's own bound; the chunk set does not depend on
   // it). On failure (a region the server refuses by the shared rule, or over
-  // `max_chunks`) returns std::nullopt with *error.
-  static std::optional<RegionReceiver> Create(const protocol::RegionRequest& request,
-                                              const protocol::WorldInfo& world, uint64_t max_chunks,
-                                              std::string* error);
+  // `max_chunks`) returns the rule's reason (protocol::RegionChunks::message).
+  static Expected<RegionReceiver> Create(const protocol::RegionRequest& request,
+                                         const protocol::WorldInfo& world, uint64_t max_chunks);
 
   uint32_t request_id() const { return id_; }
   // The region's chunks, nearest-first to the focus (the server's order).

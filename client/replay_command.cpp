@@ -60,29 +60,25 @@ struct WireTally {
 };
 
 // Sends `request` and receives until its RegionComplete. The hashes of the chunks
-// received, or std::nullopt with *error (a check failed, a server Error, silence).
-std::optional<std::map<ChunkKey, uint64_t>> StreamRegion(StreamClient* client,
-                                                         const p::WorldInfo& world,
-                                                         const p::RegionRequest& request,
-                                                         WireTally* tally, std::string* error) {
-  std::optional<RegionReceiver> receiver =
-      RegionReceiver::Create(request, world, kMaxRegionChunks, error);
-  if (!receiver) return std::nullopt;
-  if (!client->Send(request, kTimeout, error)) return std::nullopt;
+// received, or the reason there are none (a check failed, a server Error, silence).
+Expected<std::map<ChunkKey, uint64_t>> StreamRegion(StreamClient* client, const p::WorldInfo& world,
+                                                    const p::RegionRequest& request,
+                                                    WireTally* tally) {
+  Expected<RegionReceiver> receiver = RegionReceiver::Create(request, world, kMaxRegionChunks);
+  if (!receiver) return Unexpected(receiver.error());
+  if (Status sent = client->Send(request, kTimeout); !sent) return Unexpected(sent.error());
   std::map<ChunkKey, uint64_t> got;
   // Bounded: each message is a chunk of the region (at most |keys|, then a failure),
   // a Pong or the end; the count guards against a server looping on Pongs.
   for (size_t messages = 0; messages <= receiver->keys().size() + 16; ++messages) {
     const StreamClient::Received r = client->Receive(kTimeout);
     if (r.status != StreamClient::Status::kOk) {
-      *error = "receiving: " + r.error;
-      return std::nullopt;
+      return Unexpected("receiving: " + r.error);
     }
     RegionReceiver::Outcome o;
     if (const auto* chunk = std::get_if<p::ChunkData>(&r.message)) {
       if (chunk->request_id != request.request_id) {
-        *error = "chunk " + chunk->key.ToString() + " for another request";
-        return std::nullopt;
+        return Unexpected("chunk " + chunk->key.ToString() + " for another request");
       }
       ChunkCheckInfo check;
       o = receiver->OnChunk(*chunk, nullptr, &check);
@@ -99,31 +95,27 @@ std::optional<std::map<ChunkKey, uint64_t>> StreamRegion(StreamClient* client,
       if (o.event == RegionReceiver::Event::kCancelled)
         o.message = "the server cancelled the request";
     } else if (const auto* e = std::get_if<p::Error>(&r.message)) {
-      *error = ServerErrorText(*e);
-      return std::nullopt;
+      return Unexpected(ServerErrorText(*e));
     } else if (const auto* bye = std::get_if<p::Goodbye>(&r.message)) {
-      *error = "the server said goodbye: " + bye->reason;
-      return std::nullopt;
+      return Unexpected("the server said goodbye: " + bye->reason);
     } else if (!std::holds_alternative<p::Pong>(r.message)) {
-      *error = "unexpected message from the server";
-      return std::nullopt;
+      return Unexpected("unexpected message from the server");
     }
     if (!o.message.empty()) {
-      *error = o.message;
-      return std::nullopt;
+      return Unexpected(o.message);
     }
   }
-  *error = "more messages than the region has chunks";
-  return std::nullopt;
+  return Unexpected("more messages than the region has chunks");
 }
 
-std::optional<p::WorldInfo> Open(StreamClient* client, const std::string& server,
-                                 const char* command, MeshEncoding encoding, std::string* error) {
-  std::string host;
-  uint16_t port = 0;
-  if (!ParseHostPort(server, &host, &port, error)) return std::nullopt;
-  if (!client->Connect(host, port, kTimeout, error)) return std::nullopt;
-  return Handshake(client, std::string("cave-client ") + command, kTimeout, error, encoding);
+Expected<p::WorldInfo> Open(StreamClient* client, const std::string& server, const char* command,
+                            MeshEncoding encoding) {
+  const Expected<HostPort> address = ParseHostPort(server);
+  if (!address) return Unexpected(address.error());
+  if (Status connected = client->Connect(address->host, address->port, kTimeout); !connected) {
+    return Unexpected(connected.error());
+  }
+  return Handshake(client, std::string("cave-client ") + command, kTimeout, encoding);
 }
 
 }  // namespace
@@ -140,8 +132,9 @@ int RunRecordCommand(int argc, char** argv, int first) {
   args.AddValue("radius", "radius in metres of the region around the client (24)");
   args.AddValue("encoding", "mesh encoding to ask for: meshopt (default) or raw");
   args.AddSwitch("help", "show this help");
-  std::string error;
-  if (!args.Parse(argc, argv, first, &error)) return Usage(cmd, error + " (see --help)");
+  if (const Status parsed = args.Parse(argc, argv, first); !parsed) {
+    return Usage(cmd, parsed.error() + " (see --help)");
+  }
   if (args.Has("help")) {
     std::printf("usage: cave-client record --server HOST:PORT --manifest FILE [FLAGS]\n%s",
                 args.Help().c_str());
@@ -150,14 +143,18 @@ int RunRecordCommand(int argc, char** argv, int first) {
   const auto server = args.Value("server");
   const auto path = args.Value("manifest");
   if (!server || !path) return Usage(cmd, "--server HOST:PORT and --manifest FILE are required");
-  uint64_t seed = 1;
-  int clients = 1, requests = 10;
-  double radius = 24;
-  if (!args.GetUint64("seed", 1, &seed, &error) || !args.GetInt("clients", 1, &clients, &error) ||
-      !args.GetInt("requests", 10, &requests, &error) ||
-      !args.GetDouble("radius", 24, &radius, &error)) {
-    return Usage(cmd, error);
-  }
+  const Expected<uint64_t> seed_flag = args.GetUint64("seed", 1);
+  if (!seed_flag) return Usage(cmd, seed_flag.error());
+  const uint64_t seed = *seed_flag;
+  const Expected<int> clients_flag = args.GetInt("clients", 1);
+  if (!clients_flag) return Usage(cmd, clients_flag.error());
+  const int clients = *clients_flag;
+  const Expected<int> requests_flag = args.GetInt("requests", 10);
+  if (!requests_flag) return Usage(cmd, requests_flag.error());
+  const int requests = *requests_flag;
+  const Expected<double> radius_flag = args.GetDouble("radius", 24);
+  if (!radius_flag) return Usage(cmd, radius_flag.error());
+  const double radius = *radius_flag;
   if (clients != 1) return Usage(cmd, "only --clients 1 is supported (one ordered sequence)");
   if (requests < 1 || static_cast<size_t>(requests) > kMaxRecordRequests) {
     return Usage(cmd, "--requests must be in 1..10000");
@@ -168,13 +165,12 @@ int RunRecordCommand(int argc, char** argv, int first) {
   if (!pattern) return Usage(cmd, "--pattern must be walk, random or hotspot");
 
   StreamClient client;
-  MeshEncoding encoding = MeshEncoding::kMeshopt;
-  if (!args.GetEncoding("encoding", MeshEncoding::kMeshopt, &encoding, &error)) {
-    return Usage(cmd, error);
-  }
+  const Expected<MeshEncoding> encoding_flag = args.GetEncoding("encoding", MeshEncoding::kMeshopt);
+  if (!encoding_flag) return Usage(cmd, encoding_flag.error());
+  const MeshEncoding encoding = *encoding_flag;
   WireTally tally;
-  const std::optional<p::WorldInfo> world = Open(&client, *server, cmd, encoding, &error);
-  if (!world) return Fail(cmd, error);
+  const Expected<p::WorldInfo> world = Open(&client, *server, cmd, encoding);
+  if (!world) return Fail(cmd, world.error());
   ReplayManifest m;
   m.world = *world;
   m.world.limits = {};
@@ -188,9 +184,9 @@ int RunRecordCommand(int argc, char** argv, int first) {
   for (int i = 0; i < requests; ++i) {
     const glm::dvec3 pos = i == 0 ? mover.position() : mover.Step(step_s);
     ViewRegion view = MakeViewRegion(*world, pos, radius, static_cast<uint32_t>(i + 1));
-    std::optional<std::map<ChunkKey, uint64_t>> got =
-        StreamRegion(&client, *world, view.request, &tally, &error);
-    if (!got) return Fail(cmd, "request " + std::to_string(i + 1) + ": " + error);
+    Expected<std::map<ChunkKey, uint64_t>> got =
+        StreamRegion(&client, *world, view.request, &tally);
+    if (!got) return Fail(cmd, "request " + std::to_string(i + 1) + ": " + got.error());
     if (got->size() != view.keys.size()) {
       return Fail(cmd, "request " + std::to_string(i + 1) + ": " + std::to_string(got->size()) +
                            " of " + std::to_string(view.keys.size()) + " chunks arrived");
@@ -217,8 +213,9 @@ int RunReplayCommand(int argc, char** argv, int first) {
   args.AddValue("manifest", "the manifest to replay (required)");
   args.AddValue("encoding", "mesh encoding to ask for: meshopt (default) or raw");
   args.AddSwitch("help", "show this help");
-  std::string error;
-  if (!args.Parse(argc, argv, first, &error)) return Usage(cmd, error + " (see --help)");
+  if (const Status parsed = args.Parse(argc, argv, first); !parsed) {
+    return Usage(cmd, parsed.error() + " (see --help)");
+  }
   if (args.Has("help")) {
     std::printf("usage: cave-client replay --server HOST:PORT --manifest FILE\n%s",
                 args.Help().c_str());
@@ -231,19 +228,18 @@ int RunReplayCommand(int argc, char** argv, int first) {
   std::ostringstream text;
   text << in.rdbuf();
   if (!in) return Usage(cmd, "cannot read " + *path);
-  const std::optional<ReplayManifest> m = ManifestFromJson(text.str(), &error);
-  if (!m) return Usage(cmd, *path + ": " + error);
+  const Expected<ReplayManifest> m = ManifestFromJson(text.str());
+  if (!m) return Usage(cmd, *path + ": " + m.error());
 
   StreamClient client;
-  MeshEncoding encoding = MeshEncoding::kMeshopt;
-  if (!args.GetEncoding("encoding", MeshEncoding::kMeshopt, &encoding, &error)) {
-    return Usage(cmd, error);
-  }
+  const Expected<MeshEncoding> encoding_flag = args.GetEncoding("encoding", MeshEncoding::kMeshopt);
+  if (!encoding_flag) return Usage(cmd, encoding_flag.error());
+  const MeshEncoding encoding = *encoding_flag;
   WireTally tally;
-  const std::optional<p::WorldInfo> world = Open(&client, *server, cmd, encoding, &error);
-  if (!world) return Fail(cmd, error);
-  if (std::string diff = CompareWorld(m->world, *world); !diff.empty()) {
-    return Fail(cmd, "another world: " + diff);
+  const Expected<p::WorldInfo> world = Open(&client, *server, cmd, encoding);
+  if (!world) return Fail(cmd, world.error());
+  if (const Status same = CompareWorld(m->world, *world); !same) {
+    return Fail(cmd, "another world: " + same.error());
   }
   size_t chunks = 0;
   for (size_t i = 0; i < m->requests.size(); ++i) {
@@ -251,11 +247,10 @@ int RunReplayCommand(int argc, char** argv, int first) {
         "request " + std::to_string(i + 1) + " of " + std::to_string(m->requests.size());
     p::RegionRequest request = m->requests[i].region;
     request.request_id = static_cast<uint32_t>(i + 1);
-    std::optional<std::map<ChunkKey, uint64_t>> got =
-        StreamRegion(&client, *world, request, &tally, &error);
-    if (!got) return Fail(cmd, where + ": " + error);
-    if (std::string diff = CompareChunks(m->requests[i].chunks, *got); !diff.empty()) {
-      return Fail(cmd, where + ": " + diff);
+    Expected<std::map<ChunkKey, uint64_t>> got = StreamRegion(&client, *world, request, &tally);
+    if (!got) return Fail(cmd, where + ": " + got.error());
+    if (const Status same = CompareChunks(m->requests[i].chunks, *got); !same) {
+      return Fail(cmd, where + ": " + same.error());
     }
     chunks += got->size();
   }

@@ -112,12 +112,9 @@ std::string ManifestToJson(const ReplayManifest& m) {
   return j.dump(1) + "\n";
 }
 
-std::optional<ReplayManifest> ManifestFromJson(const std::string& text, std::string* error) {
+Expected<ReplayManifest> ManifestFromJson(const std::string& text) {
   const json j = json::parse(text, nullptr, false);
-  if (j.is_discarded()) {
-    *error = "not JSON";
-    return std::nullopt;
-  }
+  if (j.is_discarded()) return Unexpected("not JSON");
   try {
     if (At(j, "format", "manifest") != kFormat) Bad("not a cave-replay-manifest");
     if (At(j, "version", "manifest") != kVersion) Bad("unknown manifest version");
@@ -169,47 +166,49 @@ std::optional<ReplayManifest> ManifestFromJson(const std::string& text, std::str
     }
     return m;
   } catch (const std::exception& e) {  // Bad() and nlohmann's type errors
-    *error = e.what();
-    return std::nullopt;
+    return Unexpected(e.what());
   }
 }
 
-std::string CompareWorld(const p::WorldInfo& expected, const p::WorldInfo& actual) {
+Status CompareWorld(const p::WorldInfo& expected, const p::WorldInfo& actual) {
   auto differs = [](const std::string& what, const auto& e, const auto& a) {
     return what + ": the server has " + std::to_string(a) + ", the manifest " + std::to_string(e);
   };
   if (actual.generator_version != expected.generator_version) {
-    return differs("generator version", expected.generator_version, actual.generator_version);
+    return Unexpected(
+        differs("generator version", expected.generator_version, actual.generator_version));
   }
-  if (actual.seed != expected.seed) return differs("world seed", expected.seed, actual.seed);
+  if (actual.seed != expected.seed)
+    return Unexpected(differs("world seed", expected.seed, actual.seed));
   if (actual.voxel_size != expected.voxel_size) {
-    return differs("voxel size", expected.voxel_size, actual.voxel_size);
+    return Unexpected(differs("voxel size", expected.voxel_size, actual.voxel_size));
   }
   if (actual.chunk_size != expected.chunk_size) {
-    return differs("chunk size", expected.chunk_size, actual.chunk_size);
+    return Unexpected(differs("chunk size", expected.chunk_size, actual.chunk_size));
   }
-  return "";
+  return OkStatus();
 }
 
-std::string CompareChunks(const std::map<ChunkKey, uint64_t>& expected,
-                          const std::map<ChunkKey, uint64_t>& actual) {
+Status CompareChunks(const std::map<ChunkKey, uint64_t>& expected,
+                     const std::map<ChunkKey, uint64_t>& actual) {
   auto e = expected.begin();
   auto a = actual.begin();
   while (e != expected.end() || a != actual.end()) {
     if (a == actual.end() || (e != expected.end() && e->first < a->first)) {
-      return "chunk " + e->first.ToString() + ": missing (the manifest has " + Hex(e->second) + ")";
+      return Unexpected("chunk " + e->first.ToString() + ": missing (the manifest has " +
+                        Hex(e->second) + ")");
     }
     if (e == expected.end() || a->first < e->first) {
-      return "chunk " + a->first.ToString() + ": received but not in the manifest";
+      return Unexpected("chunk " + a->first.ToString() + ": received but not in the manifest");
     }
     if (e->second != a->second) {
-      return "chunk " + e->first.ToString() + ": hash " + Hex(a->second) + ", the manifest says " +
-             Hex(e->second);
+      return Unexpected("chunk " + e->first.ToString() + ": hash " + Hex(a->second) +
+                        ", the manifest says " + Hex(e->second));
     }
     ++e;
     ++a;
   }
-  return "";
+  return OkStatus();
 }
 
 }  // namespace cave

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "common/base/expected.h"
 #include "common/chunk/chunk_key.h"
 #include "common/protocol/messages.h"
 
@@ -44,17 +45,17 @@ struct ReplayManifest {
 
 std::string ManifestToJson(const ReplayManifest& manifest);
 
-// The manifest in `text`, or std::nullopt with *error naming what is missing or malformed.
-std::optional<ReplayManifest> ManifestFromJson(const std::string& text, std::string* error);
+// The manifest in `text`, or a reason naming what is missing or malformed.
+Expected<ReplayManifest> ManifestFromJson(const std::string& text);
 
-// "" if a server announcing `actual` serves the manifest's world (same generator
-// version, seed, voxel and chunk size), else what differs.
-std::string CompareWorld(const protocol::WorldInfo& expected, const protocol::WorldInfo& actual);
+// OkStatus if a server announcing `actual` serves the manifest's world (same generator
+// version, seed, voxel and chunk size), else a failure saying what differs.
+Status CompareWorld(const protocol::WorldInfo& expected, const protocol::WorldInfo& actual);
 
-// "" if `actual` has exactly the chunks and hashes of `expected`, else the first
-// difference in key order: "chunk (x, y, z): missing", "... not in the manifest",
-// "... hash H, the manifest says E".
-std::string CompareChunks(const std::map<ChunkKey, uint64_t>& expected,
-                          const std::map<ChunkKey, uint64_t>& actual);
+// OkStatus if `actual` has exactly the chunks and hashes of `expected`, else a failure
+// naming the first difference in key order: "chunk (x, y, z): missing", "... not in the
+// manifest", "... hash H, the manifest says E".
+Status CompareChunks(const std::map<ChunkKey, uint64_t>& expected,
+                     const std::map<ChunkKey, uint64_t>& actual);
 
 }  // namespace cave

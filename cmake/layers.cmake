@@ -21,15 +21,15 @@
 # only what it uses. common/base (Expected/Status) is the vocabulary of failure, below all.
 cave_layer(common/base)
 cave_layer(common/noise)
-cave_layer(common/mesh)
+cave_layer(common/mesh common/base)
 cave_layer(common/octree)
 cave_layer(common/distribution)
-cave_layer(common/speleothem common/distribution common/noise)
+cave_layer(common/speleothem common/base common/distribution common/noise)
 cave_layer(common/surface common/mesh common/octree)
-cave_layer(common/world common/distribution common/noise common/octree common/speleothem)
-cave_layer(common/chunk common/mesh common/octree common/surface common/world)
+cave_layer(common/world common/base common/distribution common/noise common/octree common/speleothem)
+cave_layer(common/chunk common/base common/mesh common/octree common/surface common/world)
 cave_layer(common/protocol common/chunk)
-cave_layer(common/model common/distribution common/mesh common/noise common/octree
+cave_layer(common/model common/base common/distribution common/mesh common/noise common/octree
   common/speleothem common/surface)
 
 # Protobuf and its conversion to and from common/ types: the only place that sees *.pb.h.
@@ -42,5 +42,5 @@ cave_layer(server/request_handler common proto server)
 # The client: Asio only in its stream client (client/net); libpng only in its pictures
 # (client/render, which knows meshes and nothing of the network).
 cave_layer(client common proto client)
-cave_layer(client/net common/protocol proto asio)
-cave_layer(client/render common/mesh common/noise png)
+cave_layer(client/net common/base common/protocol proto asio)
+cave_layer(client/render common/base common/mesh common/noise png)

@@ -65,16 +65,15 @@ size_t VarintSize(uint64_t v) {
 
 }  // namespace
 
-std::optional<p::ClientMessage> ParseClientMessage(std::string_view payload, std::string* error) {
+Expected<p::ClientMessage> ParseClientMessage(std::string_view payload) {
   pb::ClientMessage m;
   if (!m.ParseFromArray(payload.data(), static_cast<int>(payload.size()))) {
-    *error = "not a parsable ClientMessage";
-    return std::nullopt;
+    return Unexpected("not a parsable ClientMessage");
   }
   switch (m.kind_case()) {
     case pb::ClientMessage::kHello:
-      return p::Hello{m.hello().protocol_version(), m.hello().client_name(),
-                      EncodingsOf(m.hello().encodings())};
+      return p::ClientMessage(p::Hello{m.hello().protocol_version(), m.hello().client_name(),
+                                       EncodingsOf(m.hello().encodings())});
     case pb::ClientMessage::kRegion: {
       const pb::RegionRequest& r = m.region();
       p::RegionRequest out;
@@ -93,17 +92,16 @@ std::optional<p::ClientMessage> ParseClientMessage(std::string_view payload, std
       if (r.has_focus()) out.focus = FromPb(r.focus());
       out.held.reserve(static_cast<size_t>(r.held_size()));
       for (const pb::HeldChunk& h : r.held()) out.held.push_back({FromPb(h.key()), h.hash()});
-      return out;
+      return p::ClientMessage(std::move(out));
     }
     case pb::ClientMessage::kCancel:
-      return p::Cancel{m.cancel().request_id()};
+      return p::ClientMessage(p::Cancel{m.cancel().request_id()});
     case pb::ClientMessage::kPing:
-      return p::Ping{m.ping().nonce()};
+      return p::ClientMessage(p::Ping{m.ping().nonce()});
     case pb::ClientMessage::KIND_NOT_SET:
       break;
   }
-  *error = "ClientMessage with no known kind";
-  return std::nullopt;
+  return Unexpected("ClientMessage with no known kind");
 }
 
 std::string SerializeClientMessage(const p::ClientMessage& message) {
@@ -141,11 +139,10 @@ std::string SerializeClientMessage(const p::ClientMessage& message) {
   return m.SerializeAsString();
 }
 
-std::optional<p::ServerMessage> ParseServerMessage(std::string_view payload, std::string* error) {
+Expected<p::ServerMessage> ParseServerMessage(std::string_view payload) {
   pb::ServerMessage m;
   if (!m.ParseFromArray(payload.data(), static_cast<int>(payload.size()))) {
-    *error = "not a parsable ServerMessage";
-    return std::nullopt;
+    return Unexpected("not a parsable ServerMessage");
   }
   switch (m.kind_case()) {
     case pb::ServerMessage::kWorldInfo: {
@@ -166,36 +163,36 @@ std::optional<p::ServerMessage> ParseServerMessage(std::string_view payload, std
                     l.idle_timeout_ms(),        l.max_connections()};
       out.world_name = w.world_name();
       out.encodings = EncodingsOf(w.encodings());
-      return out;
+      return p::ServerMessage(std::move(out));
     }
     case pb::ServerMessage::kChunk: {
       const pb::Chunk& c = m.chunk();
       const auto encoding = static_cast<MeshEncoding>(c.encoding());
       if (!IsKnownMeshEncoding(encoding)) {
-        *error = "Chunk with an unknown mesh encoding";
-        return std::nullopt;
+        return Unexpected("Chunk with an unknown mesh encoding");
       }
-      return p::ChunkData{c.request_id(), FromPb(c.key()), c.hash(), c.empty(), c.mesh(), encoding};
+      return p::ServerMessage(
+          p::ChunkData{c.request_id(), FromPb(c.key()), c.hash(), c.empty(), c.mesh(), encoding});
     }
     case pb::ServerMessage::kComplete: {
       const pb::RegionComplete& c = m.complete();
-      return p::RegionComplete{c.request_id(), c.chunks_total(), c.chunks_sent(),
-                               c.chunks_skipped(), c.cancelled()};
+      return p::ServerMessage(p::RegionComplete{c.request_id(), c.chunks_total(), c.chunks_sent(),
+                                                c.chunks_skipped(), c.cancelled()});
     }
     case pb::ServerMessage::kError: {
       const pb::Error& e = m.error();
-      return p::Error{e.request_id(), static_cast<p::ErrorCode>(e.code()), e.message(), e.fatal(),
-                      static_cast<p::ErrorScope>(e.scope())};
+      return p::ServerMessage(p::Error{e.request_id(), static_cast<p::ErrorCode>(e.code()),
+                                       e.message(), e.fatal(),
+                                       static_cast<p::ErrorScope>(e.scope())});
     }
     case pb::ServerMessage::kPong:
-      return p::Pong{m.pong().nonce()};
+      return p::ServerMessage(p::Pong{m.pong().nonce()});
     case pb::ServerMessage::kGoodbye:
-      return p::Goodbye{m.goodbye().reason()};
+      return p::ServerMessage(p::Goodbye{m.goodbye().reason()});
     case pb::ServerMessage::KIND_NOT_SET:
       break;
   }
-  *error = "ServerMessage with no known kind";
-  return std::nullopt;
+  return Unexpected("ServerMessage with no known kind");
 }
 
 std::string SerializeServerMessage(const p::ServerMessage& message) {

@@ -3,25 +3,24 @@
 //
 // Parsing is structural only (a parsable message with a kind set); the values are
 // checked by whoever acts on them (the server's request handler: coordinates, ids,
-// counts). Payloads are untrusted: failures return std::nullopt with a reason.
+// counts). Payloads are untrusted: a failure returns the reason ("not a parsable
+// ClientMessage", "Chunk with an unknown mesh encoding", ...).
 //
 // Thread safety: pure functions.
 #pragma once
 
-#include <optional>
 #include <string>
 #include <string_view>
 
+#include "common/base/expected.h"
 #include "common/protocol/messages.h"
 
 namespace cave {
 
-std::optional<protocol::ClientMessage> ParseClientMessage(std::string_view payload,
-                                                          std::string* error);
+Expected<protocol::ClientMessage> ParseClientMessage(std::string_view payload);
 std::string SerializeClientMessage(const protocol::ClientMessage& message);
 
-std::optional<protocol::ServerMessage> ParseServerMessage(std::string_view payload,
-                                                          std::string* error);
+Expected<protocol::ServerMessage> ParseServerMessage(std::string_view payload);
 std::string SerializeServerMessage(const protocol::ServerMessage& message);
 
 // The frame of a Chunk message (frame_codec.h's length prefix, then the ServerMessage)

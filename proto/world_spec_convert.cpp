@@ -15,11 +15,6 @@
 namespace cave {
 namespace {
 
-bool Fail(std::string* error, const std::string& message) {
-  if (error) *error = message;
-  return false;
-}
-
 glm::dvec3 FromProto(const pb::Vec3& v) {
   return {v.x(), v.y(), v.z()};
 }
@@ -39,17 +34,14 @@ bool UnitAxis(const glm::dvec3& axis, glm::dvec3* out) {
   return true;
 }
 
-bool ShapeFromProto(const pb::Primitive& p, Shape* shape, std::string* error) {
+Expected<Shape> ShapeFromProto(const pb::Primitive& p) {
   switch (p.shape_case()) {
     case pb::Primitive::kSphere:
-      *shape = Sphere{FromProto(p.sphere().center()), p.sphere().radius()};
-      return true;
+      return Shape(Sphere{FromProto(p.sphere().center()), p.sphere().radius()});
     case pb::Primitive::kEllipsoid:
-      *shape = Ellipsoid{FromProto(p.ellipsoid().center()), FromProto(p.ellipsoid().radii())};
-      return true;
+      return Shape(Ellipsoid{FromProto(p.ellipsoid().center()), FromProto(p.ellipsoid().radii())});
     case pb::Primitive::kBox:
-      *shape = Box{FromProto(p.box().center()), FromProto(p.box().half_extents())};
-      return true;
+      return Shape(Box{FromProto(p.box().center()), FromProto(p.box().half_extents())});
     case pb::Primitive::kCylinder: {
       const pb::Cylinder& c = p.cylinder();
       Cylinder cylinder;  // absent, the axis keeps the domain default (0, 1, 0)
@@ -57,19 +49,17 @@ bool ShapeFromProto(const pb::Primitive& p, Shape* shape, std::string* error) {
       cylinder.half_length = c.half_length();
       cylinder.radius = c.radius();
       if (c.has_axis() && !UnitAxis(FromProto(c.axis()), &cylinder.axis)) {
-        return Fail(error, "cylinder axis must be finite and non-zero");
+        return Unexpected("cylinder axis must be finite and non-zero");
       }
-      *shape = cylinder;
-      return true;
+      return Shape(cylinder);
     }
     case pb::Primitive::kCapsule:
-      *shape =
-          Capsule{FromProto(p.capsule().a()), FromProto(p.capsule().b()), p.capsule().radius()};
-      return true;
+      return Shape(
+          Capsule{FromProto(p.capsule().a()), FromProto(p.capsule().b()), p.capsule().radius()});
     case pb::Primitive::SHAPE_NOT_SET:
       break;
   }
-  return Fail(error, "no shape (set one of sphere, ellipsoid, box, cylinder, capsule)");
+  return Unexpected("no shape (set one of sphere, ellipsoid, box, cylinder, capsule)");
 }
 
 void ShapeToProto(const Shape& shape, pb::Primitive* out) {
@@ -103,7 +93,7 @@ void ShapeToProto(const Shape& shape, pb::Primitive* out) {
   std::visit(Visitor{out}, shape);
 }
 
-bool NoiseFromProto(const pb::Noise& n, WorldNoise* out, std::string* error) {
+Status NoiseFromProto(const pb::Noise& n, WorldNoise* out) {
   switch (n.kind()) {
     case pb::NOISE_KIND_UNSPECIFIED:
     case pb::NOISE_KIND_PERLIN:
@@ -113,12 +103,12 @@ bool NoiseFromProto(const pb::Noise& n, WorldNoise* out, std::string* error) {
       out->kind = NoiseKind::kSimplex;
       break;
     default:
-      return Fail(error, "noise: unknown kind " + std::to_string(n.kind()));
+      return Unexpected("noise: unknown kind " + std::to_string(n.kind()));
   }
   if (n.has_frequency()) out->frequency = n.frequency();
   if (n.has_octaves()) out->octaves = n.octaves();
   if (n.has_seed()) out->seed = n.seed();
-  return true;
+  return OkStatus();
 }
 
 void LayoutFromProto(const pb::Layout& l, LayoutSpec* out) {
@@ -167,34 +157,37 @@ class TextErrors : public google::protobuf::io::ErrorCollector {
   std::string text_;
 };
 
-// Reads at most kMaxWorldFileBytes of the regular file `path` into *out.
-bool ReadWorldFile(const std::string& path, std::string* out, std::string* error) {
+// The contents of the regular file `path`, at most kMaxWorldFileBytes.
+Expected<std::string> ReadWorldFile(const std::string& path) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) return Fail(error, path + ": is a directory");
+  if (std::filesystem::is_directory(path, ec)) return Unexpected(path + ": is a directory");
   const std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
-  if (!f) return Fail(error, path + ": cannot open: " + std::strerror(errno));
+  if (!f) return Unexpected(path + ": cannot open: " + std::strerror(errno));
   // Read one byte past the cap, so that a file that grows or lies about its size (a
   // pipe, /proc) is still caught.
-  out->resize(kMaxWorldFileBytes + 1);
-  const size_t n = std::fread(out->data(), 1, out->size(), f.get());
-  if (std::ferror(f.get())) return Fail(error, path + ": read error");
+  std::string out(kMaxWorldFileBytes + 1, '\0');
+  const size_t n = std::fread(out.data(), 1, out.size(), f.get());
+  if (std::ferror(f.get())) return Unexpected(path + ": read error");
   if (n > kMaxWorldFileBytes) {
-    return Fail(error, path + ": larger than " + std::to_string(kMaxWorldFileBytes) +
-                           " bytes; not a world spec");
+    return Unexpected(path + ": larger than " + std::to_string(kMaxWorldFileBytes) +
+                      " bytes; not a world spec");
   }
-  out->resize(n);
-  return true;
+  out.resize(n);
+  return out;
 }
 
 }  // namespace
 
-std::optional<WorldSpec> WorldSpecFromProto(const pb::WorldSpec& p, std::string* error) {
+Expected<WorldSpec> WorldSpecFromProto(const pb::WorldSpec& p) {
   WorldSpec s;
   if (p.has_name()) s.name = p.name();
   if (p.has_seed()) s.seed = p.seed();
   if (p.has_voxel_size()) s.voxel_size = p.voxel_size();
   if (p.has_chunk_size()) s.chunk_size = p.chunk_size();
-  if (p.has_noise() && !NoiseFromProto(p.noise(), &s.noise, error)) return std::nullopt;
+  if (p.has_noise()) {
+    if (Status noise = NoiseFromProto(p.noise(), &s.noise); !noise)
+      return Unexpected(noise.error());
+  }
   if (p.has_bias()) s.bias = p.bias();
   if (p.has_cleanup_extent()) s.cleanup_extent = p.cleanup_extent();
   if (p.has_smooth_iterations()) s.smooth_iterations = p.smooth_iterations();
@@ -204,8 +197,8 @@ std::optional<WorldSpec> WorldSpecFromProto(const pb::WorldSpec& p, std::string*
     SpeleothemParams params;
     // Bound the allocation before CheckWorldSpec sees the count.
     if (sp.families_size() > kMaxSpeleothemFamilies) {
-      Fail(error, "speleothems: at most " + std::to_string(kMaxSpeleothemFamilies) + " families");
-      return std::nullopt;
+      return Unexpected("speleothems: at most " + std::to_string(kMaxSpeleothemFamilies) +
+                        " families");
     }
     for (const pb::SpeleothemFamily& f : sp.families()) {
       params.families.push_back({f.count(), f.min_radius(), f.max_radius(), f.scale()});
@@ -214,18 +207,15 @@ std::optional<WorldSpec> WorldSpecFromProto(const pb::WorldSpec& p, std::string*
     s.speleothems = params;
   }
   if (static_cast<size_t>(p.primitives_size()) > kMaxWorldPrimitives) {
-    Fail(error, "too many primitives: at most " + std::to_string(kMaxWorldPrimitives));
-    return std::nullopt;
+    return Unexpected("too many primitives: at most " + std::to_string(kMaxWorldPrimitives));
   }
   s.primitives.reserve(static_cast<size_t>(p.primitives_size()));
   for (int i = 0; i < p.primitives_size(); ++i) {
     const pb::Primitive& pp = p.primitives(i);
     WorldPrimitive prim;
-    std::string problem;
-    if (!ShapeFromProto(pp, &prim.shape, &problem)) {
-      Fail(error, "primitive " + std::to_string(i) + ": " + problem);
-      return std::nullopt;
-    }
+    Expected<Shape> shape = ShapeFromProto(pp);
+    if (!shape) return Prefixed("primitive " + std::to_string(i), shape);
+    prim.shape = *std::move(shape);
     if (pp.has_core()) prim.core = pp.core();
     prim.chamber = pp.chamber();
     if (pp.has_seed()) prim.seed = pp.seed();
@@ -233,10 +223,7 @@ std::optional<WorldSpec> WorldSpecFromProto(const pb::WorldSpec& p, std::string*
   }
   if (p.has_layout()) LayoutFromProto(p.layout(), &s.layout);
   if (p.has_spawn()) s.spawn = FromProto(p.spawn());
-  if (auto problem = CheckWorldSpec(s)) {
-    Fail(error, *problem);
-    return std::nullopt;
-  }
+  if (Status problem = CheckWorldSpec(s); !problem) return Unexpected(problem.error());
   return s;
 }
 
@@ -279,27 +266,23 @@ pb::WorldSpec WorldSpecToProto(const WorldSpec& s) {
   return p;
 }
 
-std::optional<WorldSpec> ParseWorldSpecText(const std::string& text, std::string* error) {
+Expected<WorldSpec> ParseWorldSpecText(const std::string& text) {
   TextErrors errors;
   google::protobuf::TextFormat::Parser parser;
   parser.RecordErrorsTo(&errors);
   pb::WorldSpec proto;
   if (!parser.ParseFromString(text, &proto)) {
-    Fail(error, errors.text().empty() ? "cannot parse the world spec" : errors.text());
-    return std::nullopt;
+    return Unexpected(errors.text().empty() ? "cannot parse the world spec" : errors.text());
   }
-  return WorldSpecFromProto(proto, error);
+  return WorldSpecFromProto(proto);
 }
 
-std::optional<WorldSpec> LoadWorldSpec(const std::string& name_or_path, std::string* error) {
-  if (name_or_path == "default") return ParseWorldSpecText(std::string(DefaultWorldText()), error);
-  std::string text, problem;
-  if (!ReadWorldFile(name_or_path, &text, &problem)) {
-    Fail(error, problem);
-    return std::nullopt;
-  }
-  std::optional<WorldSpec> spec = ParseWorldSpecText(text, &problem);
-  if (!spec) Fail(error, name_or_path + ": " + problem);
+Expected<WorldSpec> LoadWorldSpec(const std::string& name_or_path) {
+  if (name_or_path == "default") return ParseWorldSpecText(std::string(DefaultWorldText()));
+  const Expected<std::string> text = ReadWorldFile(name_or_path);
+  if (!text) return Unexpected(text.error());
+  Expected<WorldSpec> spec = ParseWorldSpecText(*text);
+  if (!spec) return Prefixed(name_or_path, spec);
   return spec;
 }
 

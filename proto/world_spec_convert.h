@@ -14,6 +14,7 @@
 #include <string_view>
 
 #include "cave/world.pb.h"
+#include "common/base/expected.h"
 #include "common/world/world_spec.h"
 
 namespace cave {
@@ -29,10 +30,10 @@ inline constexpr size_t kMaxWorldFileBytes = size_t{4} << 20;
 // says `enabled: false`, and a cylinder's axis of any finite non-zero length is
 // normalised (unless already of unit length to 1e-12, so that specs round-trip bit for
 // bit); absent, it is (0, 1, 0). speleothems.seed is left at its default (the file form
-// has no such field; chambers use their own seeds). std::nullopt with *error (if
-// non-null) for a primitive without a shape, an unknown noise kind, a zero or
-// non-finite cylinder axis, or a spec that fails CheckWorldSpec.
-std::optional<WorldSpec> WorldSpecFromProto(const pb::WorldSpec& proto, std::string* error);
+// has no such field; chambers use their own seeds). Fails, saying which field is wrong,
+// for a primitive without a shape, an unknown noise kind, a zero or non-finite cylinder
+// axis, or a spec that fails CheckWorldSpec (then with CheckWorldSpec's reason).
+Expected<WorldSpec> WorldSpecFromProto(const pb::WorldSpec& proto);
 
 // The protobuf form of `spec`, every field written explicitly (the optional seeds only
 // if set), so that WorldSpecFromProto(WorldSpecToProto(s)) == s for any s that passes
@@ -40,14 +41,15 @@ std::optional<WorldSpec> WorldSpecFromProto(const pb::WorldSpec& proto, std::str
 pb::WorldSpec WorldSpecToProto(const WorldSpec& spec);
 
 // Parses the text format of pb::WorldSpec (google::protobuf::TextFormat) and converts it.
-// Errors name the line and column (1-based), e.g. "line 3, column 7: Expected ...";
+// Failures name the line and column (1-based), e.g. "line 3, column 7: Expected ...";
 // unknown fields are errors.
-std::optional<WorldSpec> ParseWorldSpecText(const std::string& text, std::string* error);
+Expected<WorldSpec> ParseWorldSpecText(const std::string& text);
 
 // "default": the built-in world (proto/default_world.textproto, compiled in); anything
-// else: the path of a text-format spec file of at most kMaxWorldFileBytes. Errors start
-// with the path ("FILE: cannot open: No such file or directory", "FILE: line 2, ...").
-std::optional<WorldSpec> LoadWorldSpec(const std::string& name_or_path, std::string* error);
+// else: the path of a text-format spec file of at most kMaxWorldFileBytes. Failure
+// reasons start with the path ("FILE: cannot open: No such file or directory",
+// "FILE: line 2, ...").
+Expected<WorldSpec> LoadWorldSpec(const std::string& name_or_path);
 
 // The text of the built-in default world.
 std::string_view DefaultWorldText();

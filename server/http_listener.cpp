@@ -46,10 +46,9 @@ HttpListener::~HttpListener() {
   mg_exit_library();
 }
 
-bool HttpListener::Start(const std::string& host, uint16_t port, std::string* error) {
+Status HttpListener::Start(const std::string& host, uint16_t port) {
   if (host.empty() || host.find_first_of(":,[] ") != std::string::npos) {
-    *error = "bad --http-host '" + host + "' (an IPv4 address)";
-    return false;
+    return Unexpected("bad --http-host '" + host + "' (an IPv4 address)");
   }
   const std::string ports = host + ":" + std::to_string(port);
   const std::string threads =
@@ -72,14 +71,13 @@ bool HttpListener::Start(const std::string& host, uint16_t port, std::string* er
   mg_error_data error_data{&code, text, sizeof text};
   context_ = mg_start2(&init, &error_data);
   if (!context_) {
-    *error = "cannot listen for HTTP on " + ports + ": " + (text[0] ? text : "unknown error");
-    return false;
+    return Unexpected("cannot listen for HTTP on " + ports + ": " +
+                      (text[0] ? text : "unknown error"));
   }
   mg_server_port bound[1];
   if (mg_get_server_ports(context_, 1, bound) < 1) {
     Stop();
-    *error = "cannot learn the HTTP port";
-    return false;
+    return Unexpected("cannot learn the HTTP port");
   }
   port_ = static_cast<uint16_t>(bound[0].port);
   mg_set_request_handler(context_, "/", &HttpListener::Handle, this);
@@ -88,7 +86,7 @@ bool HttpListener::Start(const std::string& host, uint16_t port, std::string* er
         std::make_unique<WebSocketEndpoint>(routes_.open_websocket, kMaxWebSocketConnections);
     websocket_->Attach(context_, "/ws");
   }
-  return true;
+  return OkStatus();
 }
 
 void HttpListener::Stop() {

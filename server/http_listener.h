@@ -32,6 +32,7 @@
 #include <string>
 #include <string_view>
 
+#include "common/base/expected.h"
 #include "server/websocket_endpoint.h"
 
 struct mg_context;
@@ -60,8 +61,8 @@ class HttpListener {
   HttpListener& operator=(const HttpListener&) = delete;
 
   // Listens on host:port (an IPv4 address; port 0 for any free one) and starts
-  // answering. False with *error if the address is bad or cannot be bound.
-  bool Start(const std::string& host, uint16_t port, std::string* error);
+  // answering. A failure saying why if the address is bad or cannot be bound.
+  Status Start(const std::string& host, uint16_t port);
   // The bound port (the real one for port 0); 0 before Start.
   uint16_t port() const { return port_; }
   // Closes the listener after the requests being answered; idempotent. Takes up to

@@ -131,22 +131,25 @@ int main(int argc, char** argv) {
   spdlog::set_level(level);
 
   cave::ServerConfig config;
-  std::string error;
-  if (!config_path.empty() && !cave::LoadServerConfigFile(config_path, &config, &error)) {
-    return Fail(error);
+  if (!config_path.empty()) {
+    if (const cave::Status loaded = cave::LoadServerConfigFile(config_path, &config); !loaded) {
+      return Fail(loaded.error());
+    }
   }
   for (const auto& [key, value] : overrides) {
-    if (!cave::SetServerConfigValue(key, value, &config, &error)) return Fail(error);
+    if (const cave::Status set = cave::SetServerConfigValue(key, value, &config); !set) {
+      return Fail(set.error());
+    }
   }
 
-  const auto spec = cave::LoadWorldSpec(world_name, &error);
-  if (!spec) return Fail(error);
-  auto world = cave::World::Build(*spec, &error);
-  if (!world) return Fail(error);
+  const auto spec = cave::LoadWorldSpec(world_name);
+  if (!spec) return Fail(spec.error());
+  auto world = cave::World::Build(*spec);
+  if (!world) return Fail(world.error());
 
   cave::Server server(config, *world);
-  if (!server.Listen(&error)) {
-    std::fprintf(stderr, "cave-server: %s\n", error.c_str());
+  if (const cave::Status listening = server.Listen(); !listening) {
+    std::fprintf(stderr, "cave-server: %s\n", listening.error().c_str());
     return 1;
   }
   std::printf("listening on %s:%u\n", config.host.c_str(), static_cast<unsigned>(server.port()));
@@ -156,8 +159,10 @@ int main(int argc, char** argv) {
         [&server] { return server.MetricsText(); }, [&server] { return server.NotReady(); },
         [&server] { return server.NotAlive(); }, web_root,
         [&server](cave::WebSocketLink* link) { return server.OpenWebSocket(link); }});
-    if (!http->Start(http_host, static_cast<uint16_t>(http_port_number), &error)) {
-      std::fprintf(stderr, "cave-server: %s\n", error.c_str());
+    if (const cave::Status started =
+            http->Start(http_host, static_cast<uint16_t>(http_port_number));
+        !started) {
+      std::fprintf(stderr, "cave-server: %s\n", started.error().c_str());
       return 1;
     }
     std::printf("http on %s:%u\n", http_host.c_str(), static_cast<unsigned>(http->port()));

@@ -50,9 +50,9 @@ CachedChunk Server::MakeEntry(const CacheKey& key) {
   for (MeshEncoding other : info_.encodings) {
     if (other == key.encoding) continue;
     if (auto c = cache_.Peek({key.chunk, other})) {
-      std::string error;
-      canonical = DecodeMesh(c->bytes, c->encoding, &error);
-      assert(canonical);  // our own bytes
+      Expected<std::string> decoded = DecodeMesh(c->bytes, c->encoding);
+      assert(decoded);  // our own bytes
+      canonical = *std::move(decoded);
       out.hash = c->hash;
       out.empty = c->empty;
       out.triangles = c->triangles;
@@ -100,12 +100,11 @@ Server::~Server() {
   scheduler_.Stop();
 }
 
-bool Server::Listen(std::string* error) {
+Status Server::Listen() {
   std::error_code ec;
   const asio::ip::address address = asio::ip::make_address(config_.host, ec);
   if (ec) {
-    *error = "bad host '" + config_.host + "': " + ec.message();
-    return false;
+    return Unexpected("bad host '" + config_.host + "': " + ec.message());
   }
   const asio::ip::tcp::endpoint endpoint(address, static_cast<uint16_t>(config_.port));
   const std::string where = config_.host + ":" + std::to_string(config_.port);
@@ -114,13 +113,12 @@ bool Server::Listen(std::string* error) {
   if (!ec) acceptor_.bind(endpoint, ec);
   if (!ec) acceptor_.listen(asio::socket_base::max_listen_connections, ec);
   if (ec) {
-    *error = "cannot listen on " + where + ": " + ec.message();
-    return false;
+    return Unexpected("cannot listen on " + where + ": " + ec.message());
   }
   // Ready from here: the world is built, the cache and workers exist, and connections
   // wait in the listen backlog until Run accepts them a moment later.
   listening_ = true;
-  return true;
+  return OkStatus();
 }
 
 uint16_t Server::port() const {

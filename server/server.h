@@ -19,6 +19,7 @@
 #include <asio/signal_set.hpp>
 #include <asio/steady_timer.hpp>
 
+#include "common/base/expected.h"
 #include "common/protocol/messages.h"
 #include "common/world/world.h"
 #include "common/world/world_field.h"
@@ -41,9 +42,10 @@ class Server {
   Server(const ServerConfig& config, const World& world);
   ~Server();
 
-  // Binds config.host:config.port (SO_REUSEADDR) and listens. False with *error for an
-  // address that does not parse or cannot be bound.
-  bool Listen(std::string* error);
+  // Binds config.host:config.port (SO_REUSEADDR) and listens. A failure ("bad host ...",
+  // "cannot listen on HOST:PORT: ...") for an address that does not parse or cannot be
+  // bound.
+  Status Listen();
   // The bound port (the real one when config.port is 0); valid after Listen.
   uint16_t port() const;
 

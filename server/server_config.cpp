@@ -47,15 +47,14 @@ std::string Trim(const std::string& s) {
 
 }  // namespace
 
-bool SetServerConfigValue(const std::string& key, const std::string& value, ServerConfig* config,
-                          std::string* error) {
+Status SetServerConfigValue(const std::string& key, const std::string& value,
+                            ServerConfig* config) {
   if (key == "host") {
     if (value.empty() || value.size() > 255) {
-      *error = "bad value for host: expected 1..255 characters";
-      return false;
+      return Unexpected("bad value for host: expected 1..255 characters");
     }
     config->host = value;
-    return true;
+    return OkStatus();
   }
   for (const NumericKey& k : kNumericKeys) {
     if (key != k.name) continue;
@@ -63,26 +62,23 @@ bool SetServerConfigValue(const std::string& key, const std::string& value, Serv
     const char* end = value.data() + value.size();
     const auto [ptr, ec] = std::from_chars(value.data(), end, v);
     if (value.empty() || ec != std::errc() || ptr != end) {
-      *error = "bad value for " + key + ": '" + value + "' is not a whole number";
-      return false;
+      return Unexpected("bad value for " + key + ": '" + value + "' is not a whole number");
     }
     if (v < k.min || v > k.max) {
-      *error = "bad value for " + key + ": " + value + " is outside [" + std::to_string(k.min) +
-               ", " + std::to_string(k.max) + "]";
-      return false;
+      return Unexpected("bad value for " + key + ": " + value + " is outside [" +
+                        std::to_string(k.min) + ", " + std::to_string(k.max) + "]");
     }
     std::visit(
         [&](auto field) {
           config->*field = static_cast<std::remove_reference_t<decltype(config->*field)>>(v);
         },
         k.field);
-    return true;
+    return OkStatus();
   }
-  *error = "unknown key '" + key + "'";
-  return false;
+  return Unexpected("unknown key '" + key + "'");
 }
 
-bool ParseServerConfigText(const std::string& text, ServerConfig* config, std::string* error) {
+Status ParseServerConfigText(const std::string& text, ServerConfig* config) {
   std::istringstream in(text);
   std::string line;
   std::set<std::string> seen;
@@ -98,37 +94,33 @@ bool ParseServerConfigText(const std::string& text, ServerConfig* config, std::s
       if (!seen.insert(key).second) {
         why = "key '" + key + "' set twice";
       } else {
-        SetServerConfigValue(key, Trim(content.substr(eq + 1)), config, &why);
+        if (Status set = SetServerConfigValue(key, Trim(content.substr(eq + 1)), config); !set) {
+          why = set.error();
+        }
       }
     }
     if (!why.empty()) {
-      *error = "line " + std::to_string(number) + ": " + why;
-      return false;
+      return Unexpected("line " + std::to_string(number) + ": " + why);
     }
   }
-  return true;
+  return OkStatus();
 }
 
-bool LoadServerConfigFile(const std::string& path, ServerConfig* config, std::string* error) {
+Status LoadServerConfigFile(const std::string& path, ServerConfig* config) {
   std::ifstream f(path, std::ios::binary);
   if (!f) {
-    *error = path + ": cannot open";
-    return false;
+    return Unexpected(path + ": cannot open");
   }
   std::string text;
   char buffer[4096];
   while (f.read(buffer, sizeof buffer) || f.gcount() > 0) {
     text.append(buffer, static_cast<size_t>(f.gcount()));
     if (text.size() > kMiB) {
-      *error = path + ": larger than 1 MiB";
-      return false;
+      return Unexpected(path + ": larger than 1 MiB");
     }
   }
-  if (!ParseServerConfigText(text, config, error)) {
-    *error = path + ": " + *error;
-    return false;
-  }
-  return true;
+  if (Status parsed = ParseServerConfigText(text, config); !parsed) return Prefixed(path, parsed);
+  return OkStatus();
 }
 
 uint32_t WorkerThreads(const ServerConfig& config) {

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <string>
 
+#include "common/base/expected.h"
 #include "common/protocol/messages.h"
 
 namespace cave {
@@ -68,19 +69,18 @@ struct ServerConfig {
   uint32_t close_timeout_ms = 2000;
 };
 
-// Sets one key from its text value; false with *error ("unknown key 'x'", "bad value
-// for port: ...") if the key is unknown or the value malformed or out of range. Used
-// for both the file and the flags.
-bool SetServerConfigValue(const std::string& key, const std::string& value, ServerConfig* config,
-                          std::string* error);
+// Sets one key from its text value; a failure ("unknown key 'x'", "bad value for port:
+// ...") if the key is unknown or the value malformed or out of range. Used for both the
+// file and the flags.
+Status SetServerConfigValue(const std::string& key, const std::string& value, ServerConfig* config);
 
-// Applies the `key = value` lines of `text` to *config. On failure returns false with
-// *error = "line N: ..." and *config partly updated.
-bool ParseServerConfigText(const std::string& text, ServerConfig* config, std::string* error);
+// Applies the `key = value` lines of `text` to *config. On failure returns "line N: ..."
+// and leaves *config partly updated.
+Status ParseServerConfigText(const std::string& text, ServerConfig* config);
 
-// Reads and applies a config file; errors start with the path ("FILE: line 3: ...",
-// "FILE: cannot open"). Files above 1 MiB are rejected unread.
-bool LoadServerConfigFile(const std::string& path, ServerConfig* config, std::string* error);
+// Reads and applies a config file; failure reasons start with the path ("FILE: line 3:
+// ...", "FILE: cannot open"). Files above 1 MiB are rejected unread.
+Status LoadServerConfigFile(const std::string& path, ServerConfig* config);
 
 // The worker count with 0 resolved to the hardware concurrency (at least 1).
 uint32_t WorkerThreads(const ServerConfig& config);

@@ -214,12 +214,11 @@ void Session::Decode() {
     if (status == FrameDecoder::Status::kFrame) {
       extracted = true;
       last_frame_ = now;
-      std::string error;
-      if (auto message = ParseClientMessage(payload, &error)) {
+      if (auto message = ParseClientMessage(payload)) {
         handler_->OnMessage(*message);
       } else {
         context_.stats->CountBadFrame(BadFrameReason::kUnparsable);
-        handler_->OnBadMessage(error);
+        handler_->OnBadMessage(message.error());
       }
     } else if (status == FrameDecoder::Status::kTooLarge) {
       context_.stats->CountBadFrame(BadFrameReason::kTooLarge);

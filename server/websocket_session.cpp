@@ -147,11 +147,10 @@ void WebSocketSession::OnPayload(std::string payload) {
   } done{this};
   if (closed_ || !handler_ || handler_->closed()) return;
   last_frame_ = Clock::now();
-  std::string error;
-  if (auto message = ParseClientMessage(payload, &error)) {
+  if (auto message = ParseClientMessage(payload)) {
     handler_->OnMessage(*message);
   } else {
-    handler_->OnBadMessage(error);
+    handler_->OnBadMessage(message.error());
   }
 }
 

@@ -6,21 +6,22 @@
 #pragma once
 
 #include <chrono>
-#include <optional>
 #include <string>
 
 #include "client/net/stream_client.h"
+#include "common/base/expected.h"
 #include "common/protocol/messages.h"
 
 namespace cave {
 
 // Sends Hello{kProtocolVersion, client_name} on the connected `client`, asking for
 // chunks in `encoding` (raw asks for nothing: an old client's Hello), and waits at most
-// `timeout` for the answer. The WorldInfo, or std::nullopt with *error: no answer, a
-// server Error, another message, another protocol version, or no voxel/chunk size. A
-// server that does not offer `encoding` sends raw; each chunk says which it carries.
-std::optional<protocol::WorldInfo> Handshake(StreamClient* client, const std::string& client_name,
-                                             std::chrono::milliseconds timeout, std::string* error,
-                                             MeshEncoding encoding = MeshEncoding::kRaw);
+// `timeout` for the answer. The WorldInfo, or the reason there is none: the Hello could
+// not be sent (StreamClient::Send's reason), no answer, a server Error, another message,
+// another protocol version, or no voxel/chunk size. A server that does not offer
+// `encoding` sends raw; each chunk says which it carries.
+Expected<protocol::WorldInfo> Handshake(StreamClient* client, const std::string& client_name,
+                                        std::chrono::milliseconds timeout,
+                                        MeshEncoding encoding = MeshEncoding::kRaw);
 
 }  // namespace cave

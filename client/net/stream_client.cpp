@@ -17,23 +17,19 @@ namespace cave {
 
 using asio::ip::tcp;
 
-bool ParseHostPort(const std::string& text, std::string* host, uint16_t* port, std::string* error) {
+Expected<HostPort> ParseHostPort(const std::string& text) {
   const size_t colon = text.rfind(':');
   if (colon == std::string::npos || colon == 0) {
-    *error = "expected HOST:PORT, got '" + text + "'";
-    return false;
+    return Unexpected("expected HOST:PORT, got '" + text + "'");
   }
   unsigned value = 0;
   const char* first = text.data() + colon + 1;
   const char* last = text.data() + text.size();
   const auto [ptr, ec] = std::from_chars(first, last, value);
   if (first == last || ec != std::errc() || ptr != last || value == 0 || value > 65535) {
-    *error = "bad port in '" + text + "' (expected 1..65535)";
-    return false;
+    return Unexpected("bad port in '" + text + "' (expected 1..65535)");
   }
-  *host = text.substr(0, colon);
-  *port = static_cast<uint16_t>(value);
-  return true;
+  return HostPort{text.substr(0, colon), static_cast<uint16_t>(value)};
 }
 
 // Blocking operations with deadlines in the manner of Asio's blocking_tcp_client
@@ -73,8 +69,8 @@ StreamClient::StreamClient() : StreamClient(Options{}) {}
 StreamClient::StreamClient(const Options& options) : impl_(std::make_unique<Impl>(options)) {}
 StreamClient::~StreamClient() = default;
 
-bool StreamClient::Connect(const std::string& host, uint16_t port,
-                           std::chrono::milliseconds timeout, std::string* error) {
+Status StreamClient::Connect(const std::string& host, uint16_t port,
+                             std::chrono::milliseconds timeout) {
   Impl& m = *impl_;
   m.CloseSocket();
   m.decoder = FrameDecoder(m.options.max_frame_bytes);
@@ -88,15 +84,13 @@ bool StreamClient::Connect(const std::string& host, uint16_t port,
     tcp::resolver resolver(m.io);
     const auto results = resolver.resolve(host, std::to_string(port), ec);
     if (ec || results.empty()) {
-      *error = "cannot resolve '" + host + "': " + (ec ? ec.message() : "no address");
-      return false;
+      return Unexpected("cannot resolve '" + host + "': " + (ec ? ec.message() : "no address"));
     }
     endpoint = results.begin()->endpoint();
   }
   m.socket.open(endpoint.protocol(), ec);
   if (ec) {
-    *error = "cannot open a socket: " + ec.message();
-    return false;
+    return Unexpected("cannot open a socket: " + ec.message());
   }
   // Not inherited by programs the caller starts (tests spawn processes while holding
   // connections; an inherited descriptor would keep a "closed" connection open).
@@ -109,46 +103,40 @@ bool StreamClient::Connect(const std::string& host, uint16_t port,
   const std::string where = host + ":" + std::to_string(port);
   if (!m.Run(timeout)) {
     m.CloseSocket();
-    *error = "connecting to " + where + " timed out";
-    return false;
+    return Unexpected("connecting to " + where + " timed out");
   }
   if (result) {
     m.CloseSocket();
-    *error = "cannot connect to " + where + ": " + result.message();
-    return false;
+    return Unexpected("cannot connect to " + where + ": " + result.message());
   }
   m.socket.set_option(tcp::no_delay(true), ec);
-  return true;
+  return OkStatus();
 }
 
-bool StreamClient::Send(const protocol::ClientMessage& message, std::chrono::milliseconds timeout,
-                        std::string* error) {
+Status StreamClient::Send(const protocol::ClientMessage& message,
+                          std::chrono::milliseconds timeout) {
   std::string frame;
   AppendFrame(SerializeClientMessage(message), &frame);
-  return SendBytes(frame, timeout, error);
+  return SendBytes(frame, timeout);
 }
 
-bool StreamClient::SendBytes(std::string_view bytes, std::chrono::milliseconds timeout,
-                             std::string* error) {
+Status StreamClient::SendBytes(std::string_view bytes, std::chrono::milliseconds timeout) {
   Impl& m = *impl_;
   if (!m.socket.is_open()) {
-    *error = "not connected";
-    return false;
+    return Unexpected("not connected");
   }
   std::error_code result = asio::error::would_block;
   asio::async_write(m.socket, asio::buffer(bytes.data(), bytes.size()),
                     [&](const std::error_code& e, size_t) { result = e; });
   if (!m.Run(timeout)) {
     m.CloseSocket();
-    *error = "sending timed out";
-    return false;
+    return Unexpected("sending timed out");
   }
   if (result) {
     m.CloseSocket();
-    *error = "sending failed: " + result.message();
-    return false;
+    return Unexpected("sending failed: " + result.message());
   }
-  return true;
+  return OkStatus();
 }
 
 StreamClient::Received StreamClient::Receive(std::chrono::milliseconds timeout) {
@@ -159,8 +147,9 @@ StreamClient::Received StreamClient::Receive(std::chrono::milliseconds timeout) 
     std::string payload;
     switch (m.decoder.Next(&payload)) {
       case FrameDecoder::Status::kFrame: {
-        std::optional<protocol::ServerMessage> message = ParseServerMessage(payload, &out.error);
+        Expected<protocol::ServerMessage> message = ParseServerMessage(payload);
         if (!message) {
+          out.error = message.error();
           out.status = Status::kBadMessage;
           return out;
         }

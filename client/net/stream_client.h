@@ -21,6 +21,7 @@
 #include <string>
 #include <string_view>
 
+#include "common/base/expected.h"
 #include "common/protocol/messages.h"
 
 namespace cave {
@@ -28,9 +29,14 @@ namespace cave {
 // 32 MiB: a chunk of up to 128 voxels a side with dense surface stays well below it.
 inline constexpr size_t kMaxServerFrameBytes = size_t{32} << 20;
 
-// Splits "HOST:PORT" (PORT 1..65535). False with *error for a missing colon, an empty
-// host or a bad port.
-bool ParseHostPort(const std::string& text, std::string* host, uint16_t* port, std::string* error);
+struct HostPort {
+  std::string host;
+  uint16_t port = 0;
+};
+
+// Splits "HOST:PORT" (PORT 1..65535). Fails, quoting `text`, for a missing colon, an
+// empty host or a bad port.
+Expected<HostPort> ParseHostPort(const std::string& text);
 
 class StreamClient {
  public:
@@ -63,17 +69,18 @@ class StreamClient {
   StreamClient& operator=(const StreamClient&) = delete;
 
   // Connects to host:port (a numeric address, or "localhost" for 127.0.0.1; other names
-  // go through the system resolver, whose own timeout then applies). False with *error
-  // on failure or timeout. Sets TCP_NODELAY (requests are small and latency matters).
-  bool Connect(const std::string& host, uint16_t port, std::chrono::milliseconds timeout,
-               std::string* error);
+  // go through the system resolver, whose own timeout then applies). On failure or
+  // timeout, the reason ("cannot connect to HOST:PORT: ...", "connecting to HOST:PORT
+  // timed out"). Sets TCP_NODELAY (requests are small and latency matters). (The return
+  // type is spelled cave::Status: in this class, Status is the receive status above.)
+  cave::Status Connect(const std::string& host, uint16_t port, std::chrono::milliseconds timeout);
 
-  // Frames and sends one message / sends raw bytes as they are. False with *error if the
-  // bytes could not all be written within the timeout; the connection is then closed
-  // (a partial write leaves the stream unusable).
-  bool Send(const protocol::ClientMessage& message, std::chrono::milliseconds timeout,
-            std::string* error);
-  bool SendBytes(std::string_view bytes, std::chrono::milliseconds timeout, std::string* error);
+  // Frames and sends one message / sends raw bytes as they are. A failure ("not
+  // connected", "sending timed out", "sending failed: ...") if the bytes could not all be
+  // written within the timeout; the connection is then closed (a partial write leaves
+  // the stream unusable).
+  cave::Status Send(const protocol::ClientMessage& message, std::chrono::milliseconds timeout);
+  cave::Status SendBytes(std::string_view bytes, std::chrono::milliseconds timeout);
 
   // The next whole message, waiting at most `timeout` for it.
   Received Receive(std::chrono::milliseconds timeout);

@@ -9,10 +9,9 @@ namespace cave {
 
 static_assert(sizeof(Rgb8) == 3, "pixels are passed to libpng as packed RGB bytes");
 
-bool WritePng(const Image& image, const std::string& path, std::string* error) {
+Status WritePng(const Image& image, const std::string& path) {
   const auto fail = [&](const std::string& why) {
-    if (error) *error = "cannot write " + path + ": " + why;
-    return false;
+    return Unexpected("cannot write " + path + ": " + why);
   };
   if (image.width <= 0 || image.height <= 0 ||
       image.pixels.size() != static_cast<size_t>(image.width) * static_cast<size_t>(image.height)) {
@@ -33,7 +32,7 @@ bool WritePng(const Image& image, const std::string& path, std::string* error) {
   const std::string message = png.message;  // filled by libpng on failure
   png_image_free(&png);
   if (ok == 0) return fail(message);
-  return true;
+  return OkStatus();
 }
 
 }  // namespace cave

@@ -7,12 +7,13 @@
 #include <string>
 
 #include "client/render/image.h"
+#include "common/base/expected.h"
 
 namespace cave {
 
 // Writes `image` to `path`, replacing any file there. On failure (an empty or
-// inconsistent image, I/O error) returns false, sets *error (if non-null) to a message
-// naming the path and the reason, and leaves no partial file behind.
-bool WritePng(const Image& image, const std::string& path, std::string* error);
+// inconsistent image, I/O error) returns a reason naming the path ("cannot write PATH:
+// why") and leaves no partial file behind.
+Status WritePng(const Image& image, const std::string& path);
 
 }  // namespace cave

@@ -264,12 +264,8 @@ std::string EncodeMeshopt(std::string_view canonical) {
   return out;
 }
 
-std::optional<std::string> DecodeMeshopt(std::string_view payload, std::string* error,
-                                         uint64_t max_triangles) {
-  auto fail = [&](const char* why) -> std::optional<std::string> {
-    *error = why;
-    return std::nullopt;
-  };
+Expected<std::string> DecodeMeshopt(std::string_view payload, uint64_t max_triangles) {
+  auto fail = [](const char* why) { return Unexpected(why); };
   if (payload.size() < kMeshoptHeader || std::memcmp(payload.data(), kMeshoptMagic, 4) != 0)
     return fail("bad meshopt chunk magic");
   const char* in = payload.data();
@@ -383,12 +379,11 @@ std::string EncodeMesh(std::string_view canonical, MeshEncoding encoding) {
   return std::string(canonical);
 }
 
-std::optional<std::string> DecodeMesh(std::string_view payload, MeshEncoding encoding,
-                                      std::string* error, uint64_t max_triangles) {
+Expected<std::string> DecodeMesh(std::string_view payload, MeshEncoding encoding,
+                                 uint64_t max_triangles) {
   if (encoding == MeshEncoding::kRaw) return std::string(payload);
-  if (encoding == MeshEncoding::kMeshopt) return DecodeMeshopt(payload, error, max_triangles);
-  *error = "unknown mesh encoding";
-  return std::nullopt;
+  if (encoding == MeshEncoding::kMeshopt) return DecodeMeshopt(payload, max_triangles);
+  return Unexpected("unknown mesh encoding");
 }
 
 }  // namespace cave

@@ -52,6 +52,8 @@
 #include <string>
 #include <string_view>
 
+#include "common/base/expected.h"
+
 namespace cave {
 
 // Values as in protocol.proto's MeshEncoding.
@@ -77,13 +79,13 @@ inline constexpr int kMeshoptZstdLevel = 9;
 // (CanonicalizeOrder, as the generator makes them) decodes back to the same bytes.
 std::string EncodeMesh(std::string_view canonical, MeshEncoding encoding);
 
-// The canonical bytes of an untrusted `payload` in `encoding`; std::nullopt with *error
-// for anything malformed: bad magic, truncated or trailing bytes, counts above
+// The canonical bytes of an untrusted `payload` in `encoding` (raw: a copy), or the reason
+// it is malformed: bad magic, truncated or trailing bytes, counts above
 // `max_triangles` (vertices above 3 x triangles), a zstd frame that does not decode to
 // exactly A + 4V + B bytes or claims to expand more than 256 times, a meshopt stream that does not
 // decode, an index out of range. Never reads outside `payload`. The result is checked by its hash,
 // not here.
-std::optional<std::string> DecodeMesh(std::string_view payload, MeshEncoding encoding,
-                                      std::string* error, uint64_t max_triangles = 1u << 22);
+Expected<std::string> DecodeMesh(std::string_view payload, MeshEncoding encoding,
+                                 uint64_t max_triangles = 1u << 22);
 
 }  // namespace cave

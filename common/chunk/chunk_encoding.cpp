@@ -71,12 +71,9 @@ std::string EncodeChunk(const ChunkMesh& m, uint32_t generator_version) {
   return out;
 }
 
-std::optional<ChunkMesh> DecodeChunk(const std::string& bytes, uint32_t* generator_version,
-                                     std::string* error, uint64_t max_triangles) {
-  auto fail = [&](const char* why) -> std::optional<ChunkMesh> {
-    *error = why;
-    return std::nullopt;
-  };
+Expected<ChunkMesh> DecodeChunk(const std::string& bytes, uint32_t* generator_version,
+                                uint64_t max_triangles) {
+  auto fail = [](const char* why) { return Unexpected(why); };
   if (bytes.size() < kHeaderBytes || std::memcmp(bytes.data(), kMagic, 4) != 0)
     return fail("bad chunk magic");
   Reader r(bytes);

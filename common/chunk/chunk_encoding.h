@@ -22,20 +22,20 @@
 #pragma once
 
 #include <cstdint>
-#include <optional>
 #include <string>
 
+#include "common/base/expected.h"
 #include "common/chunk/chunk_mesh.h"
 
 namespace cave {
 
 std::string EncodeChunk(const ChunkMesh& mesh, uint32_t generator_version);
 
-// Parses an encoding; std::nullopt with *error for anything malformed (bad magic, sizes
-// that do not add up, counts above `max_triangles`, indices out of range). Input is
-// untrusted.
-std::optional<ChunkMesh> DecodeChunk(const std::string& bytes, uint32_t* generator_version,
-                                     std::string* error, uint64_t max_triangles = 1u << 22);
+// Parses an encoding, setting *generator_version on success; the reason for anything
+// malformed (bad magic, sizes that do not add up, counts above `max_triangles`, indices
+// out of range). Input is untrusted.
+Expected<ChunkMesh> DecodeChunk(const std::string& bytes, uint32_t* generator_version,
+                                uint64_t max_triangles = 1u << 22);
 
 uint64_t HashBytes(const std::string& bytes);
 inline uint64_t ChunkHash(const ChunkMesh& mesh, uint32_t generator_version) {

@@ -14,11 +14,6 @@ namespace {
 
 constexpr uint64_t kMaxVertices = 0x7fffffff;  // PLY indices are int32
 
-bool Fail(std::string* error, const std::string& message) {
-  if (error) *error = message;
-  return false;
-}
-
 // Buffered output to one file that is removed again if anything fails.
 class FileSink {
  public:
@@ -45,15 +40,15 @@ class FileSink {
   void AppendFloat(double x) { AppendU32(std::bit_cast<uint32_t>(static_cast<float>(x))); }
 
   // Flushes and closes; on any failure removes the file and explains why.
-  bool Close(std::string* error) {
+  Status Close() {
     Flush();
     if (file_) {
       if (std::fclose(file_) != 0 && errno_ == 0) errno_ = errno;
       file_ = nullptr;
       if (errno_ != 0) std::remove(path_.c_str());
     }
-    if (errno_ != 0) return Fail(error, "cannot write " + path_ + ": " + std::strerror(errno_));
-    return true;
+    if (errno_ != 0) return Unexpected("cannot write " + path_ + ": " + std::strerror(errno_));
+    return OkStatus();
   }
 
  private:
@@ -71,7 +66,7 @@ class FileSink {
   std::vector<char> buffer_;
 };
 
-bool WritePly(const Mesh& mesh, FileSink& sink, std::string* error) {
+Status WritePly(const Mesh& mesh, FileSink& sink) {
   const bool normals = !mesh.normals.empty();
   std::string header = "ply\nformat binary_little_endian 1.0\nelement vertex " +
                        std::to_string(mesh.positions.size()) +
@@ -90,7 +85,7 @@ bool WritePly(const Mesh& mesh, FileSink& sink, std::string* error) {
     sink.Append(&count, 1);
     for (uint32_t index : t) sink.AppendU32(index);
   }
-  return sink.Close(error);
+  return sink.Close();
 }
 
 void AppendNumbers(std::string* line, const char* tag, const glm::dvec3& p) {
@@ -104,7 +99,7 @@ void AppendNumbers(std::string* line, const char* tag, const glm::dvec3& p) {
   *line += '\n';
 }
 
-bool WriteObj(const Mesh& mesh, FileSink& sink, std::string* error) {
+Status WriteObj(const Mesh& mesh, FileSink& sink) {
   const bool normals = !mesh.normals.empty();
   std::string line;
   for (const glm::dvec3& p : mesh.positions) {
@@ -125,7 +120,7 @@ bool WriteObj(const Mesh& mesh, FileSink& sink, std::string* error) {
     line += '\n';
     sink.Append(line);
   }
-  return sink.Close(error);
+  return sink.Close();
 }
 
 bool EndsWith(const std::string& s, const std::string& suffix) {
@@ -150,30 +145,29 @@ double ReadFloat(const uint8_t* p) {
 
 }  // namespace
 
-bool WriteMesh(const Mesh& mesh, const std::string& path, std::string* error) {
+Status WriteMesh(const Mesh& mesh, const std::string& path) {
   if (!mesh.normals.empty() && mesh.normals.size() != mesh.positions.size()) {
-    return Fail(error, "cannot write " + path + ": " + std::to_string(mesh.normals.size()) +
-                           " normals for " + std::to_string(mesh.positions.size()) + " vertices");
+    return Unexpected("cannot write " + path + ": " + std::to_string(mesh.normals.size()) +
+                      " normals for " + std::to_string(mesh.positions.size()) + " vertices");
   }
   if (mesh.positions.size() > kMaxVertices) {
-    return Fail(error, "cannot write " + path + ": too many vertices");
+    return Unexpected("cannot write " + path + ": too many vertices");
   }
   for (const Triangle& t : mesh.triangles) {
     for (uint32_t index : t) {
       if (index >= mesh.positions.size()) {
-        return Fail(error, "cannot write " + path + ": triangle index " + std::to_string(index) +
-                               " out of range");
+        return Unexpected("cannot write " + path + ": triangle index " + std::to_string(index) +
+                          " out of range");
       }
     }
   }
   FileSink sink(path);
-  return EndsWith(path, ".obj") ? WriteObj(mesh, sink, error) : WritePly(mesh, sink, error);
+  return EndsWith(path, ".obj") ? WriteObj(mesh, sink) : WritePly(mesh, sink);
 }
 
-std::optional<Mesh> ReadPly(const std::string& path, std::string* error) {
+Expected<Mesh> ReadPly(const std::string& path) {
   const auto fail = [&](const std::string& why) {
-    Fail(error, "cannot read " + path + ": " + why);
-    return std::nullopt;
+    return Unexpected("cannot read " + path + ": " + why);
   };
   std::FILE* file = std::fopen(path.c_str(), "rb");
   if (!file) return fail(std::strerror(errno));

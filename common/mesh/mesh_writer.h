@@ -21,24 +21,23 @@
 // safe.
 #pragma once
 
-#include <optional>
 #include <string>
 
+#include "common/base/expected.h"
 #include "common/mesh/mesh.h"
 
 namespace cave {
 
-// Writes `mesh` to `path`, replacing any file there. On failure returns false, sets
-// *error (if non-null) to a message naming the path and the reason, and removes a
-// partly written file. Fails without writing when the mesh cannot be represented: a
-// normals array of the wrong size, a triangle index >= the vertex count, or more than
-// 2^31 - 1 vertices.
-bool WriteMesh(const Mesh& mesh, const std::string& path, std::string* error);
+// Writes `mesh` to `path`, replacing any file there. On failure returns a reason naming
+// the path and what went wrong, and removes a partly written file. Fails without writing when the
+// mesh cannot be represented: a normals array of the wrong size, a triangle index >= the vertex
+// count, or more than 2^31 - 1 vertices.
+Status WriteMesh(const Mesh& mesh, const std::string& path);
 
 // Reads a PLY file in exactly the binary layout above (with or without normals; other
 // properties, comments and formats are rejected). On failure (I/O, malformed header,
-// wrong size, a face that is not a triangle, an index out of range) returns
-// std::nullopt and sets *error (if non-null).
-std::optional<Mesh> ReadPly(const std::string& path, std::string* error);
+// wrong size, a face that is not a triangle, an index out of range) returns a reason
+// naming the path ("cannot read PATH: why").
+Expected<Mesh> ReadPly(const std::string& path);
 
 }  // namespace cave

@@ -31,23 +31,24 @@ Foundation MakeFoundation(FoundationKind kind, int n) {
 
 }  // namespace
 
-std::optional<std::string> CheckModelParams(const ModelParams& p) {
-  if (p.depth < 2 || p.depth > 10) return "depth must be between 2 and 10";
+Status CheckModelParams(const ModelParams& p) {
+  if (p.depth < 2 || p.depth > 10) return Unexpected("depth must be between 2 and 10");
   if (!(p.noise.frequency > 0.0) || !std::isfinite(p.noise.frequency) ||
       p.noise.frequency > 1024.0) {
-    return "frequency must be a finite number in (0, 1024]";
+    return Unexpected("frequency must be a finite number in (0, 1024]");
   }
-  if (p.noise.octaves < 1 || p.noise.octaves > 16) return "octaves must be between 1 and 16";
-  if (!(p.bias > 0.0 && p.bias < 1.0)) return "bias must lie strictly between 0 and 1";
+  if (p.noise.octaves < 1 || p.noise.octaves > 16)
+    return Unexpected("octaves must be between 1 and 16");
+  if (!(p.bias > 0.0 && p.bias < 1.0)) return Unexpected("bias must lie strictly between 0 and 1");
   if (p.smooth_iterations < 0 || p.smooth_iterations > 1000) {
-    return "smooth iterations must be between 0 and 1000";
+    return Unexpected("smooth iterations must be between 0 and 1000");
   }
-  if (!(p.lambda >= 0.0 && p.lambda <= 1.0)) return "lambda must lie in [0, 1]";
-  return std::nullopt;
+  if (!(p.lambda >= 0.0 && p.lambda <= 1.0)) return Unexpected("lambda must lie in [0, 1]");
+  return OkStatus();
 }
 
 CaveModel GenerateModel(const ModelParams& params) {
-  assert(!CheckModelParams(params));
+  assert(CheckModelParams(params));
   const auto start = std::chrono::steady_clock::now();
   CaveModel model;
   ModelStats& st = model.stats;

@@ -16,6 +16,7 @@
 #include <optional>
 #include <string>
 
+#include "common/base/expected.h"
 #include "common/mesh/mesh.h"
 #include "common/noise/fractal_noise.h"
 #include "common/octree/voxel_grid.h"
@@ -47,8 +48,8 @@ struct ModelParams {
   bool count_floating_rock = true;
 };
 
-// A message saying what is wrong with `params`, or std::nullopt if they are usable.
-std::optional<std::string> CheckModelParams(const ModelParams& params);
+// OkStatus if `params` are usable, else a failure saying what is wrong with them.
+Status CheckModelParams(const ModelParams& params);
 
 struct ModelStats {
   int depth = 0;
@@ -82,7 +83,7 @@ struct CaveModel {
   ModelStats stats;
 };
 
-// Precondition: CheckModelParams(params) is std::nullopt (asserted).
+// Precondition: CheckModelParams(params) succeeds (asserted).
 CaveModel GenerateModel(const ModelParams& params);
 
 }  // namespace cave

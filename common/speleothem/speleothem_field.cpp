@@ -92,7 +92,7 @@ SpeleothemField::SpeleothemField(const SpeleothemParams& params, const Foundatio
                                  double wall_level, glm::ivec2 footprint_lo,
                                  glm::ivec2 footprint_hi, int y_lo, int y_hi)
     : lo_(footprint_lo), hi_(footprint_hi), ratio_(params.ratio), wall_level_(wall_level) {
-  assert(!CheckSpeleothemParams(params));
+  assert(CheckSpeleothemParams(params));
   assert(lo_.x < hi_.x && lo_.y < hi_.y && y_lo < y_hi);
   const int64_t width = int64_t{hi_.x} - lo_.x, depth = int64_t{hi_.y} - lo_.y;
   assert(width <= (int64_t{1} << 24) && depth <= (int64_t{1} << 24) &&

@@ -33,28 +33,29 @@ constexpr FamilyShape kDefaultFamilies[] = {
 
 }  // namespace
 
-std::optional<std::string> CheckSpeleothemParams(const SpeleothemParams& p) {
+Status CheckSpeleothemParams(const SpeleothemParams& p) {
   if (p.families.size() > static_cast<size_t>(kMaxSpeleothemFamilies)) {
-    return "at most " + std::to_string(kMaxSpeleothemFamilies) + " stalactite families";
+    return Unexpected("at most " + std::to_string(kMaxSpeleothemFamilies) + " stalactite families");
   }
   for (size_t i = 0; i < p.families.size(); ++i) {
     const SpeleothemFamily& f = p.families[i];
     const std::string name = "stalactite family " + std::to_string(i) + ": ";
     if (f.count < 0 || f.count > kMaxStalactitesPerFamily) {
-      return name + "count must be between 0 and " + std::to_string(kMaxStalactitesPerFamily);
+      return Unexpected(name + "count must be between 0 and " +
+                        std::to_string(kMaxStalactitesPerFamily));
     }
     if (!InRange(f.min_radius, kMinStalactiteRadius, kMaxStalactiteRadius) ||
         !InRange(f.max_radius, f.min_radius, kMaxStalactiteRadius)) {
-      return name + "radii must satisfy 1.5 <= min_radius <= max_radius <= 1e4";
+      return Unexpected(name + "radii must satisfy 1.5 <= min_radius <= max_radius <= 1e4");
     }
     if (!InRange(f.scale, 0.0, kMaxStalactiteScale) || f.scale == 0.0) {
-      return name + "scale must be a finite number in (0, 1000]";
+      return Unexpected(name + "scale must be a finite number in (0, 1000]");
     }
   }
   if (!InRange(p.ratio, 1.0, kMaxStalagmiteRatio) || p.ratio == 1.0) {
-    return "stalagmite ratio must be a finite number in (1, 10]";
+    return Unexpected("stalagmite ratio must be a finite number in (1, 10]");
   }
-  return std::nullopt;
+  return OkStatus();
 }
 
 SpeleothemParams DefaultSpeleothemParams(double horizontal_size, uint64_t seed) {
@@ -75,7 +76,7 @@ SpeleothemParams DefaultSpeleothemParams(double horizontal_size, uint64_t seed) 
         std::min<double>(kMaxStalactitesPerFamily, std::round(shape.coverage * area / disc)));
     params.families.push_back(f);
   }
-  assert(!CheckSpeleothemParams(params));
+  assert(CheckSpeleothemParams(params));
   return params;
 }
 

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "common/base/expected.h"
+
 namespace cave {
 
 // `count` stalactites with radii uniform in [min_radius, max_radius] (voxels, i.e. world
@@ -40,11 +42,11 @@ inline constexpr double kMaxStalactiteRadius = 1e4;
 inline constexpr double kMaxStalactiteScale = 1e3;
 inline constexpr double kMaxStalagmiteRatio = 10.0;
 
-// A message saying what is wrong with `params`, or std::nullopt if they are usable:
+// OkStatus if `params` are usable, else a failure saying what is wrong with them:
 // at most kMaxSpeleothemFamilies families; each with 0 <= count <= 10000, finite radii
 // with 1.5 <= min_radius <= max_radius <= 1e4, finite scale in (0, 1e3]; ratio finite in
 // (1, 10]. NaN fails every check.
-std::optional<std::string> CheckSpeleothemParams(const SpeleothemParams& params);
+Status CheckSpeleothemParams(const SpeleothemParams& params);
 
 // Defaults for a cave whose footprint is `horizontal_size` voxels across, after Fig. 5.6,
 // which combines stocky stalactites (r 20-50, scale 0.5) as a "foundation" with medium

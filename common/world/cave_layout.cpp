@@ -298,39 +298,42 @@ void AddShafts(const LayoutSpec& layout, const std::vector<Chamber>& upper,
 
 }  // namespace
 
-std::optional<std::string> CheckLayoutSpec(const LayoutSpec& l) {
+Status CheckLayoutSpec(const LayoutSpec& l) {
   for (int axis = 0; axis < 3; ++axis) {
     if (!InRange(l.extent[axis], 1.0, 2e6))
-      return "layout extent must be finite, 1 to 2e6 m per axis";
+      return Unexpected("layout extent must be finite, 1 to 2e6 m per axis");
   }
   if (l.levels < 1 || l.levels > kMaxLayoutLevels) {
-    return "layout levels must be between 1 and " + std::to_string(kMaxLayoutLevels);
+    return Unexpected("layout levels must be between 1 and " + std::to_string(kMaxLayoutLevels));
   }
   if (l.chambers_per_level < 1 || l.chambers_per_level > kMaxChambersPerLevel) {
-    return "layout chambers_per_level must be between 1 and " +
-           std::to_string(kMaxChambersPerLevel);
+    return Unexpected("layout chambers_per_level must be between 1 and " +
+                      std::to_string(kMaxChambersPerLevel));
   }
   if (!InRange(l.chamber_radius_min, 0.01, 1e5) ||
       !InRange(l.chamber_radius_max, l.chamber_radius_min, 1e5)) {
-    return "layout chamber radii must satisfy 0.01 <= min <= max <= 1e5 m";
+    return Unexpected("layout chamber radii must satisfy 0.01 <= min <= max <= 1e5 m");
   }
   if (!InRange(l.tunnel_radius_min, 0.01, 1e5) ||
       !InRange(l.tunnel_radius_max, l.tunnel_radius_min, 0.5 * l.chamber_radius_min)) {
-    return "layout tunnel radii must satisfy 0.01 <= min <= max <= chamber_radius_min / 2";
+    return Unexpected(
+        "layout tunnel radii must satisfy 0.01 <= min <= max <= chamber_radius_min / 2");
   }
   const double diameter = 2.0 * l.chamber_radius_max;
   if (diameter > l.extent.x || diameter > l.extent.z || diameter > l.extent.y / l.levels) {
-    return "layout extent too small: every chamber (2 * chamber_radius_max across) must fit "
-           "horizontally and within one level's height (extent.y / levels)";
+    return Unexpected(
+        "layout extent too small: every chamber (2 * chamber_radius_max across) must fit "
+        "horizontally and within one level's height (extent.y / levels)");
   }
-  if (!InRange(l.tunnel_winding, 0.0, 2.0)) return "layout tunnel_winding must be in [0, 2]";
+  if (!InRange(l.tunnel_winding, 0.0, 2.0))
+    return Unexpected("layout tunnel_winding must be in [0, 2]");
   if (l.extra_connections_percent < 0 || l.extra_connections_percent > 100) {
-    return "layout extra_connections_percent must be in [0, 100]";
+    return Unexpected("layout extra_connections_percent must be in [0, 100]");
   }
   if (l.shafts_per_level < 0 || l.shafts_per_level > l.chambers_per_level) {
-    return "layout shafts_per_level must be in [0, chambers_per_level]";
+    return Unexpected("layout shafts_per_level must be in [0, chambers_per_level]");
   }
-  return std::nullopt;
+  return OkStatus();
 }
 
 size_t MaxLayoutPrimitives(const LayoutSpec& l) {
@@ -342,7 +345,7 @@ size_t MaxLayoutPrimitives(const LayoutSpec& l) {
 }
 
 std::vector<WorldPrimitive> GenerateLayout(const LayoutSpec& layout, uint64_t seed) {
-  assert(!CheckLayoutSpec(layout));
+  assert(CheckLayoutSpec(layout));
   std::vector<std::vector<Chamber>> levels;
   std::vector<WorldPrimitive> out;
   for (int l = 0; l < layout.levels; ++l) {

@@ -52,6 +52,7 @@
 #include <string>
 #include <vector>
 
+#include "common/base/expected.h"
 #include "common/world/world_spec.h"
 
 namespace cave {
@@ -67,14 +68,14 @@ inline constexpr double kTunnelCore = 0.3;
 inline constexpr uint64_t kLayoutSalt = 0x6C61796F75740000ull;      // "layout"
 inline constexpr uint64_t kLayoutSeedSalt = 0x6C61796F75747364ull;  // "layoutsd"
 
-// A message saying what is wrong with `layout`, or std::nullopt. Checks (whether or not
-// the layout is enabled): finite extent in [1, 2e6] m per axis; 1 <= levels <= 64;
-// 1 <= chambers_per_level <= 4096; radii finite with 0.01 <= tunnel_radius_min <=
-// tunnel_radius_max <= chamber_radius_min / 2 and chamber_radius_min <=
-// chamber_radius_max; every chamber fits: 2 * chamber_radius_max <= extent.x, extent.z
-// and extent.y / levels; tunnel_winding finite in [0, 2]; extra_connections_percent in
-// [0, 100]; 0 <= shafts_per_level <= chambers_per_level. NaN fails every check.
-std::optional<std::string> CheckLayoutSpec(const LayoutSpec& layout);
+// OkStatus if `layout` is usable, else a failure saying what is wrong with it. Checks (whether or
+// not the layout is enabled): finite extent in [1, 2e6] m per axis; 1 <= levels <= 64; 1 <=
+// chambers_per_level <= 4096; radii finite with 0.01 <= tunnel_radius_min <= tunnel_radius_max <=
+// chamber_radius_min / 2 and chamber_radius_min <= chamber_radius_max; every chamber fits: 2 *
+// chamber_radius_max <= extent.x, extent.z and extent.y / levels; tunnel_winding finite in [0, 2];
+// extra_connections_percent in [0, 100]; 0 <= shafts_per_level <= chambers_per_level. NaN fails
+// every check.
+Status CheckLayoutSpec(const LayoutSpec& layout);
 
 // An upper bound on GenerateLayout(layout, *).size() for a layout that passes
 // CheckLayoutSpec, whatever the seed (chambers + 6 capsules per tunnel + 2 per shaft).

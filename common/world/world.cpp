@@ -85,11 +85,8 @@ World::World(World&&) noexcept = default;
 World& World::operator=(World&&) noexcept = default;
 World::~World() = default;
 
-std::optional<World> World::Build(const WorldSpec& spec, std::string* error) {
-  if (auto problem = CheckWorldSpec(spec)) {
-    if (error) *error = *problem;
-    return std::nullopt;
-  }
+Expected<World> World::Build(const WorldSpec& spec) {
+  if (Status problem = CheckWorldSpec(spec); !problem) return Unexpected(problem.error());
   World w;
   w.spec_ = ResolveDefaults(spec);
   w.primitives_ = w.spec_.primitives;

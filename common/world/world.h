@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "common/base/expected.h"
 #include "common/distribution/shape.h"
 #include "common/world/world_spec.h"
 
@@ -32,8 +33,8 @@ struct Aabb {
 
 class World {
  public:
-  // Compiles ResolveDefaults(spec); std::nullopt with *error if CheckWorldSpec fails.
-  static std::optional<World> Build(const WorldSpec& spec, std::string* error);
+  // Compiles ResolveDefaults(spec); if CheckWorldSpec fails, its failure.
+  static Expected<World> Build(const WorldSpec& spec);
 
   World(World&&) noexcept;
   World& operator=(World&&) noexcept;

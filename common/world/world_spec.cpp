@@ -51,32 +51,33 @@ double FootprintCells(double size_x, double size_z, double voxel_size) {
   return (size_x / voxel_size + 2.0) * (size_z / voxel_size + 2.0);
 }
 
-std::optional<std::string> CheckPrimitives(const WorldSpec& spec) {
+Status CheckPrimitives(const WorldSpec& spec) {
   for (size_t i = 0; i < spec.primitives.size(); ++i) {
     const WorldPrimitive& p = spec.primitives[i];
     const std::string name = "primitive " + std::to_string(i) + ": ";
     if (!std::visit(ShapeCheck{}, p.shape)) {
-      return name +
-             "positions must be finite and within 1e6 m of the origin, radii and half "
-             "sizes in [0.01, 1e5] m, a cylinder's axis of unit length";
+      return Unexpected(name +
+                        "positions must be finite and within 1e6 m of the origin, radii and half "
+                        "sizes in [0.01, 1e5] m, a cylinder's axis of unit length");
     }
-    if (!InRange(p.core, 0.0, kMaxPrimitiveCore)) return name + "core must be in [0, 0.99]";
+    if (!InRange(p.core, 0.0, kMaxPrimitiveCore))
+      return Unexpected(name + "core must be in [0, 0.99]");
   }
-  return std::nullopt;
+  return OkStatus();
 }
 
-std::optional<std::string> CheckCounts(const WorldSpec& spec) {
+Status CheckCounts(const WorldSpec& spec) {
   const bool layout = spec.layout.enabled;
   if (spec.primitives.empty() && !layout) {
-    return "the world has no primitives: add some or enable the layout";
+    return Unexpected("the world has no primitives: add some or enable the layout");
   }
   if (spec.primitives.size() > kMaxWorldPrimitives ||
       spec.primitives.size() + (layout ? MaxLayoutPrimitives(spec.layout) : 0) >
           kMaxWorldPrimitives) {
-    return "too many primitives: at most " + std::to_string(kMaxWorldPrimitives) +
-           " counting the layout's (chambers, 6 per tunnel, 2 per shaft)";
+    return Unexpected("too many primitives: at most " + std::to_string(kMaxWorldPrimitives) +
+                      " counting the layout's (chambers, 6 per tunnel, 2 per shaft)");
   }
-  if (!spec.speleothems) return std::nullopt;
+  if (!spec.speleothems) return OkStatus();
   double cells = 0.0;
   for (const WorldPrimitive& p : spec.primitives) {
     if (!p.chamber) continue;
@@ -90,57 +91,61 @@ std::optional<std::string> CheckCounts(const WorldSpec& spec) {
              FootprintCells(d, d, spec.voxel_size);
   }
   if (cells > static_cast<double>(kMaxSpeleothemCells)) {
-    return "speleothem footprints too large: the chambers cover up to " +
-           std::to_string(static_cast<uint64_t>(cells)) + " voxel columns, at most " +
-           std::to_string(kMaxSpeleothemCells) +
-           " (use fewer or smaller chambers or larger voxels)";
+    return Unexpected("speleothem footprints too large: the chambers cover up to " +
+                      std::to_string(static_cast<uint64_t>(cells)) + " voxel columns, at most " +
+                      std::to_string(kMaxSpeleothemCells) +
+                      " (use fewer or smaller chambers or larger voxels)");
   }
-  return std::nullopt;
+  return OkStatus();
 }
 
 }  // namespace
 
-std::optional<std::string> CheckWorldSpec(const WorldSpec& spec) {
+Status CheckWorldSpec(const WorldSpec& spec) {
   if (spec.name.empty() || spec.name.size() > kMaxWorldNameLength) {
-    return "name must have 1 to " + std::to_string(kMaxWorldNameLength) + " characters";
+    return Unexpected("name must have 1 to " + std::to_string(kMaxWorldNameLength) + " characters");
   }
   for (char c : spec.name) {
-    if (c < 0x20 || c > 0x7E) return "name must be printable ASCII";
+    if (c < 0x20 || c > 0x7E) return Unexpected("name must be printable ASCII");
   }
   if (!InRange(spec.voxel_size, kMinVoxelSize, kMaxVoxelSize)) {
-    return "voxel_size must be in [0.01, 100] m";
+    return Unexpected("voxel_size must be in [0.01, 100] m");
   }
   if (spec.chunk_size < 8 || spec.chunk_size > 128 ||
       !std::has_single_bit(static_cast<unsigned>(spec.chunk_size))) {
-    return "chunk_size must be a power of two in [8, 128], got " + std::to_string(spec.chunk_size);
+    return Unexpected("chunk_size must be a power of two in [8, 128], got " +
+                      std::to_string(spec.chunk_size));
   }
   if (spec.noise.kind != NoiseKind::kPerlin && spec.noise.kind != NoiseKind::kSimplex) {
-    return "noise kind must be perlin or simplex";
+    return Unexpected("noise kind must be perlin or simplex");
   }
   if (!InRange(spec.noise.frequency, 0.0, 1000.0) || spec.noise.frequency == 0.0) {
-    return "noise frequency must be in (0, 1000] periods per metre";
+    return Unexpected("noise frequency must be in (0, 1000] periods per metre");
   }
   if (spec.noise.octaves < 1 || spec.noise.octaves > FractalNoise::kMaxOctaves) {
-    return "noise octaves must be between 1 and 16";
+    return Unexpected("noise octaves must be between 1 and 16");
   }
   if (!InRange(spec.bias, 0.0, 1.0) || spec.bias == 0.0 || spec.bias == 1.0) {
-    return "bias must be in (0, 1)";
+    return Unexpected("bias must be in (0, 1)");
   }
-  if (spec.cleanup_extent < 0 || spec.cleanup_extent > 64) return "cleanup_extent must be 0..64";
+  if (spec.cleanup_extent < 0 || spec.cleanup_extent > 64)
+    return Unexpected("cleanup_extent must be 0..64");
   if (spec.smooth_iterations < 0 || spec.smooth_iterations > 16) {
-    return "smooth_iterations must be 0..16";
+    return Unexpected("smooth_iterations must be 0..16");
   }
-  if (!InRange(spec.lambda, 0.0, 1.0)) return "lambda must be in [0, 1]";
+  if (!InRange(spec.lambda, 0.0, 1.0)) return Unexpected("lambda must be in [0, 1]");
   if (spec.speleothems) {
-    if (auto problem = CheckSpeleothemParams(*spec.speleothems)) return "speleothems: " + *problem;
+    if (Status problem = CheckSpeleothemParams(*spec.speleothems); !problem) {
+      return Prefixed("speleothems", problem);
+    }
   }
-  if (auto problem = CheckPrimitives(spec)) return problem;
-  if (auto problem = CheckLayoutSpec(spec.layout)) return problem;
-  if (auto problem = CheckCounts(spec)) return problem;
+  if (Status problem = CheckPrimitives(spec); !problem) return problem;
+  if (Status problem = CheckLayoutSpec(spec.layout); !problem) return problem;
+  if (Status problem = CheckCounts(spec); !problem) return problem;
   if (spec.spawn && !IsPosition(*spec.spawn)) {
-    return "spawn must be finite and within 1e6 m of the origin";
+    return Unexpected("spawn must be finite and within 1e6 m of the origin");
   }
-  return std::nullopt;
+  return OkStatus();
 }
 
 WorldSpec ResolveDefaults(WorldSpec spec) {

@@ -14,6 +14,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "common/base/expected.h"
 #include "common/distribution/shape.h"
 #include "common/noise/fractal_noise.h"
 #include "common/speleothem/speleothem_params.h"
@@ -107,7 +108,7 @@ inline constexpr double kMaxPrimitiveCore = 0.99;
 inline constexpr size_t kMaxSpeleothemCells = size_t{1} << 23;  // over all chambers (bound)
 inline constexpr size_t kMaxWorldNameLength = 128;
 
-// A message saying what is wrong with the spec, or std::nullopt. Checks every number
+// OkStatus if the spec is usable, else a failure saying what is wrong with it. Checks every number
 // (finite, in range), the chunk size, counts (at most 100000 primitives, 64 levels,
 // 4096 chambers per level) and each primitive's dimensions:
 //  - name: 1..128 printable ASCII characters; voxel_size in [0.01, 100] m; chunk_size a
@@ -123,7 +124,7 @@ inline constexpr size_t kMaxWorldNameLength = 128;
 //  - spawn, if set, finite and within 1e6 m of the origin.
 // NaN fails every check. Unset seeds are fine: the check holds for a spec exactly when it
 // holds for ResolveDefaults(spec).
-std::optional<std::string> CheckWorldSpec(const WorldSpec& spec);
+Status CheckWorldSpec(const WorldSpec& spec);
 
 // `spec` with every default that depends on other fields filled in; fields already set
 // are kept, so resolving twice changes nothing. The rules (they decide chunk bytes, so

@@ -47,11 +47,14 @@ double Percentile(std::vector<double> v, double p) {
 }
 
 bool Prepare(const std::string& world_name, double radius) {
-  std::string error;
-  const auto spec = LoadWorldSpec(world_name, &error);
-  const auto world = spec ? World::Build(*spec, &error) : std::nullopt;
+  const Expected<WorldSpec> spec = LoadWorldSpec(world_name);
+  if (!spec) {
+    std::fprintf(stderr, "chunk_codec_bench: %s\n", spec.error().c_str());
+    return false;
+  }
+  const Expected<World> world = World::Build(*spec);
   if (!world) {
-    std::fprintf(stderr, "chunk_codec_bench: %s\n", error.c_str());
+    std::fprintf(stderr, "chunk_codec_bench: %s\n", world.error().c_str());
     return false;
   }
   const WorldField field(*world);
@@ -106,10 +109,9 @@ bool Prepare(const std::string& world_name, double radius) {
 
 void BM_DecodeMeshopt(benchmark::State& state) {
   uint64_t bytes = 0;
-  std::string error;
   for (auto _ : state) {
     for (const Sample& s : Samples()) {
-      std::optional<std::string> out = DecodeMesh(s.meshopt, MeshEncoding::kMeshopt, &error);
+      Expected<std::string> out = DecodeMesh(s.meshopt, MeshEncoding::kMeshopt);
       benchmark::DoNotOptimize(out->data());
       bytes += out->size();
     }

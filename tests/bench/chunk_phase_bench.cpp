@@ -41,11 +41,10 @@ Region& GetRegion(int which) {
     const std::string name =
         which == 0 ? "default"
                    : std::string(CAVE_SOURCE_DIR) + "/tests/worlds/dense_tunnels.textproto";
-    std::string error;
-    const auto spec = LoadWorldSpec(name, &error);
-    if (!spec) throw std::runtime_error(error);
-    auto world = World::Build(*spec, &error);
-    if (!world) throw std::runtime_error(error);
+    const auto spec = LoadWorldSpec(name);
+    if (!spec) throw std::runtime_error(spec.error());
+    auto world = World::Build(*spec);
+    if (!world) throw std::runtime_error(world.error());
     const glm::dvec3 lo = which == 0 ? glm::dvec3(-3, 75, -213) : glm::dvec3(17, -31, 17);
     const glm::dvec3 hi = which == 0 ? glm::dvec3(45, 123, -166) : glm::dvec3(95, 31, 95);
     std::vector<ChunkKey> keys =

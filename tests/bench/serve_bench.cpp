@@ -89,12 +89,12 @@ class MessageReader {
  public:
   explicit MessageReader(int fd) : fd_(fd), decoder_(64 << 20) {}
   p::ServerMessage Next() {
-    std::string payload, error;
+    std::string payload;
     for (;;) {
       if (decoder_.Next(&payload) == FrameDecoder::Status::kFrame) {
-        auto m = ParseServerMessage(payload, &error);
+        auto m = ParseServerMessage(payload);
         if (!m) {
-          std::fprintf(stderr, "serve_bench: %s\n", error.c_str());
+          std::fprintf(stderr, "serve_bench: %s\n", m.error().c_str());
           std::exit(1);
         }
         return *m;

@@ -18,20 +18,18 @@ namespace cave {
 namespace {
 
 WorldSpec DefaultSpec() {
-  std::string error;
-  std::optional<WorldSpec> spec = LoadWorldSpec("default", &error);
+  Expected<WorldSpec> spec = LoadWorldSpec("default");
   if (!spec) {
-    std::fprintf(stderr, "default world: %s\n", error.c_str());
+    std::fprintf(stderr, "default world: %s\n", spec.error().c_str());
     std::abort();
   }
   return *spec;
 }
 
 World MustBuild(const WorldSpec& spec) {
-  std::string error;
-  std::optional<World> world = World::Build(spec, &error);
+  Expected<World> world = World::Build(spec);
   if (!world) {
-    std::fprintf(stderr, "World::Build: %s\n", error.c_str());
+    std::fprintf(stderr, "World::Build: %s\n", world.error().c_str());
     std::abort();
   }
   return std::move(*world);

@@ -14,6 +14,7 @@
 #include "common/chunk/region.h"
 #include "tests/client/server_process.h"
 #include "tests/client/test_session.h"
+#include "tests/common/base/failure_reason.h"
 
 namespace cave::test {
 namespace {
@@ -83,7 +84,7 @@ class BadInputTest : public ::testing::Test {
 
   void Send(StreamClient* c, const std::string& bytes) {
     std::string error;
-    ASSERT_TRUE(c->SendBytes(bytes, kMessageTimeout, &error)) << error;
+    ASSERT_EQ(testing::FailureReason(c->SendBytes(bytes, kMessageTimeout)), "");
   }
 
   // The next message is an Error with `code` about `request_id`; when fatal, the server
@@ -124,7 +125,7 @@ class BadInputTest : public ::testing::Test {
 
   void ExpectAlive(StreamClient* c) {
     std::string error;
-    ASSERT_TRUE(c->Send(p::Ping{7}, kMessageTimeout, &error)) << error;
+    ASSERT_EQ(testing::FailureReason(c->Send(p::Ping{7}, kMessageTimeout)), "");
     const StreamClient::Received r = c->Receive(kMessageTimeout);
     ASSERT_EQ(r.status, StreamClient::Status::kOk) << Describe(r);
     ASSERT_TRUE(std::holds_alternative<p::Pong>(r.message)) << Describe(r);
@@ -135,7 +136,7 @@ class BadInputTest : public ::testing::Test {
     StreamClient c;
     Open(&c, true);
     std::string error;
-    ASSERT_TRUE(c.Send(request, kMessageTimeout, &error)) << error;
+    ASSERT_EQ(testing::FailureReason(c.Send(request, kMessageTimeout)), "");
     ExpectError(&c, code, Fatal::kNo, request.request_id);
   }
 
@@ -192,7 +193,7 @@ TEST_F(BadInputTest, FrameJustAboveTheLimit) {
   p::Hello hello;
   hello.client_name = std::string(info_.limits.max_frame_bytes, 'x');
   std::string error;
-  ASSERT_TRUE(c.Send(hello, kMessageTimeout, &error)) << error;
+  ASSERT_EQ(testing::FailureReason(c.Send(hello, kMessageTimeout)), "");
   ExpectError(&c, Code::kFrameTooLarge, Fatal::kYes);
 }
 
@@ -240,7 +241,9 @@ TEST_F(BadInputTest, OverlongClientNameIsFatal) {
   StreamClient c;
   Open(&c, false);
   std::string error;
-  ASSERT_TRUE(c.Send(p::Hello{p::kProtocolVersion, std::string(65, 'n')}, kMessageTimeout, &error));
+  ASSERT_EQ(testing::FailureReason(
+                c.Send(p::Hello{p::kProtocolVersion, std::string(65, 'n')}, kMessageTimeout)),
+            "");
   ExpectError(&c, Code::kBadMessage, Fatal::kYes);
 }
 
@@ -258,7 +261,8 @@ TEST_F(BadInputTest, RegionsPastTheWorldsEdgeAreClippedNotRefused) {
   StreamClient c;
   Open(&c, true);
   std::string error;
-  ASSERT_TRUE(c.Send(Sphere(3, info_.bounds_max - 1.0, 30), kMessageTimeout, &error)) << error;
+  ASSERT_EQ(testing::FailureReason(c.Send(Sphere(3, info_.bounds_max - 1.0, 30), kMessageTimeout)),
+            "");
   for (;;) {
     const StreamClient::Received r = c.Receive(kMessageTimeout);
     ASSERT_EQ(r.status, StreamClient::Status::kOk) << Describe(r);
@@ -312,7 +316,8 @@ TEST_F(BadInputTest, RegionRequestBeforeHello) {
   StreamClient c;
   Open(&c, false);
   std::string error;
-  ASSERT_TRUE(c.Send(BoxRequest(1, info_.spawn, info_.spawn), kMessageTimeout, &error)) << error;
+  ASSERT_EQ(
+      testing::FailureReason(c.Send(BoxRequest(1, info_.spawn, info_.spawn), kMessageTimeout)), "");
   ExpectError(&c, Code::kNotHandshaken, Fatal::kYes);
 }
 
@@ -320,7 +325,9 @@ TEST_F(BadInputTest, WrongProtocolVersion) {
   StreamClient c;
   Open(&c, false);
   std::string error;
-  ASSERT_TRUE(c.Send(p::Hello{p::kProtocolVersion + 1, "future"}, kMessageTimeout, &error));
+  ASSERT_EQ(
+      testing::FailureReason(c.Send(p::Hello{p::kProtocolVersion + 1, "future"}, kMessageTimeout)),
+      "");
   ExpectError(&c, Code::kBadProtocolVersion, Fatal::kYes);
 }
 
@@ -328,7 +335,7 @@ TEST_F(BadInputTest, SecondHello) {
   StreamClient c;
   Open(&c, true);
   std::string error;
-  ASSERT_TRUE(c.Send(p::Hello{}, kMessageTimeout, &error)) << error;
+  ASSERT_EQ(testing::FailureReason(c.Send(p::Hello{}, kMessageTimeout)), "");
   ExpectError(&c, Code::kAlreadyHandshaken, Fatal::kEither);
 }
 
@@ -336,11 +343,12 @@ TEST_F(BadInputTest, RequestIdZeroAndDuplicateIds) {
   StreamClient c;
   Open(&c, true);
   std::string error;
-  ASSERT_TRUE(c.Send(BoxRequest(0, info_.spawn, info_.spawn), kMessageTimeout, &error));
+  ASSERT_EQ(
+      testing::FailureReason(c.Send(BoxRequest(0, info_.spawn, info_.spawn), kMessageTimeout)), "");
   ExpectError(&c, Code::kDuplicateRequest, Fatal::kNo, 0);
   // Request 9 stays open (hundreds of chunks) while a second request 9 arrives.
-  ASSERT_TRUE(c.Send(Big(9), kMessageTimeout, &error)) << error;
-  ASSERT_TRUE(c.Send(Big(9), kMessageTimeout, &error)) << error;
+  ASSERT_EQ(testing::FailureReason(c.Send(Big(9), kMessageTimeout)), "");
+  ASSERT_EQ(testing::FailureReason(c.Send(Big(9), kMessageTimeout)), "");
   for (;;) {
     const StreamClient::Received r = c.Receive(kMessageTimeout);
     ASSERT_EQ(r.status, StreamClient::Status::kOk) << Describe(r);
@@ -358,7 +366,7 @@ TEST_F(BadInputTest, CancelOfAnUnknownRequest) {
   StreamClient c;
   Open(&c, true);
   std::string error;
-  ASSERT_TRUE(c.Send(p::Cancel{77}, kMessageTimeout, &error)) << error;
+  ASSERT_EQ(testing::FailureReason(c.Send(p::Cancel{77}, kMessageTimeout)), "");
   ExpectError(&c, Code::kUnknownRequest, Fatal::kNo, 77);
 }
 
@@ -368,7 +376,7 @@ TEST_F(BadInputTest, TooManyRequestsInFlight) {
   std::string error;
   const uint32_t n = info_.limits.max_requests_in_flight;
   for (uint32_t id = 1; id <= n + 1; ++id) {
-    ASSERT_TRUE(c.Send(Big(id), kMessageTimeout, &error)) << error;
+    ASSERT_EQ(testing::FailureReason(c.Send(Big(id), kMessageTimeout)), "");
   }
   for (;;) {
     const StreamClient::Received r = c.Receive(kMessageTimeout);
@@ -388,8 +396,7 @@ TEST_F(BadInputTest, TooManyRequestsInFlight) {
 void ExpectTrickleTimesOut(StreamClient* c, const std::string& bytes, milliseconds gap) {
   const auto start = Clock::now();
   for (size_t i = 0; i < bytes.size(); ++i) {
-    std::string error;
-    if (!c->SendBytes(bytes.substr(i, 1), kMessageTimeout, &error)) break;  // closed
+    if (!c->SendBytes(bytes.substr(i, 1), kMessageTimeout)) break;  // closed
     const StreamClient::Received r = c->Receive(gap);
     if (r.status == StreamClient::Status::kTimeout) continue;
     ASSERT_EQ(r.status, StreamClient::Status::kOk) << Describe(r);

@@ -73,14 +73,16 @@ class FakeServer {
     if (fd < 0) return;
     FrameDecoder decoder(1 << 16);
     auto next = [&]() -> std::optional<p::ClientMessage> {
-      std::string payload, error;
+      std::string payload;
       while (decoder.Next(&payload) != FrameDecoder::Status::kFrame) {
         char buffer[4096];
         const ssize_t n = ::read(fd, buffer, sizeof buffer);
         if (n <= 0) return std::nullopt;
         decoder.Feed(buffer, static_cast<size_t>(n));
       }
-      return ParseClientMessage(payload, &error);
+      Expected<p::ClientMessage> m = ParseClientMessage(payload);
+      if (!m) return std::nullopt;
+      return *std::move(m);
     };
     auto send = [&](const p::ServerMessage& m) {
       std::string frame;

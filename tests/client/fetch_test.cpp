@@ -13,6 +13,7 @@
 #include "common/mesh/mesh_writer.h"
 #include "tests/client/server_process.h"
 #include "tests/client/test_session.h"
+#include "tests/common/base/failure_reason.h"
 
 namespace cave::test {
 namespace {
@@ -62,8 +63,8 @@ TEST(FetchTest, EqualsOfflineGenerateChunkByChunkAndWelded) {
   const std::string fetched = ReadFile(fetch_ply);
   EXPECT_FALSE(fetched.empty());
   EXPECT_TRUE(fetched == ReadFile(gen_ply)) << "the PLY files differ";
-  const std::optional<Mesh> mesh = ReadPly(fetch_ply, &error);
-  ASSERT_TRUE(mesh) << error;
+  const Expected<Mesh> mesh = ReadPly(fetch_ply);
+  ASSERT_TRUE(mesh) << mesh.error();
   EXPECT_GT(mesh->triangles.size(), 1000u);
   EXPECT_EQ(mesh->triangles.size(), fetch.stats["triangles"].get<size_t>());
   EXPECT_EQ(fetch.stats["triangles"], gen_stats["triangles"]);
@@ -212,7 +213,7 @@ TEST(FetchTest, HeldChunksAreSkippedUnlessTheirHashIsStale) {
     }
   };
   std::vector<p::ChunkData> first;
-  ASSERT_TRUE(client.Send(BoxRequest(1, lo, hi), kMessageTimeout, &error)) << error;
+  ASSERT_EQ(testing::FailureReason(client.Send(BoxRequest(1, lo, hi), kMessageTimeout)), "");
   const p::RegionComplete done1 = receive_all(1, &first);
   ASSERT_EQ(first.size(), total);
   EXPECT_EQ(done1.chunks_sent, total);
@@ -222,7 +223,7 @@ TEST(FetchTest, HeldChunksAreSkippedUnlessTheirHashIsStale) {
   for (const p::ChunkData& c : first) again.held.push_back({c.key, c.hash});
   again.held.front().hash ^= 1;
   std::vector<p::ChunkData> second;
-  ASSERT_TRUE(client.Send(again, kMessageTimeout, &error)) << error;
+  ASSERT_EQ(testing::FailureReason(client.Send(again, kMessageTimeout)), "");
   const p::RegionComplete done2 = receive_all(2, &second);
   ASSERT_EQ(second.size(), 1u);
   EXPECT_EQ(second[0].key, first.front().key);
@@ -254,7 +255,7 @@ TEST(FetchTest, ChunksArriveNearestFirstToTheFocus) {
     request.focus = focus;
     std::vector<ChunkKey> expected = Keys(*info, lo, hi);
     SortNearestFirst(&expected, focus.value_or(0.5 * (lo + hi)), info->voxel_size, size);
-    ASSERT_TRUE(client.Send(request, kMessageTimeout, &error)) << error;
+    ASSERT_EQ(testing::FailureReason(client.Send(request, kMessageTimeout)), "");
     std::vector<ChunkKey> order;
     for (;;) {
       const StreamClient::Received r = client.Receive(kMessageTimeout);

@@ -17,9 +17,8 @@ namespace {
 using Kind = LoadRequests::Event::Kind;
 
 RegionReceiver Receiver(uint32_t id) {
-  std::string error;
-  auto r = RegionReceiver::Create(TwoChunkBox(id), FakeWorld(), 1000, &error);
-  EXPECT_TRUE(r) << error;
+  auto r = RegionReceiver::Create(TwoChunkBox(id), FakeWorld(), 1000);
+  EXPECT_TRUE(r) << r.error();
   return std::move(*r);
 }
 

@@ -18,6 +18,7 @@
 #include "tests/client/metrics_workload.h"
 #include "tests/client/server_process.h"
 #include "tests/client/test_session.h"
+#include "tests/common/base/failure_reason.h"
 
 namespace cave::test {
 namespace {
@@ -165,7 +166,7 @@ TEST(MetricsHttp, BadFramesAreCountedByReason) {
   for (const Case& c : cases) {
     StreamClient client;
     ASSERT_TRUE(ConnectAndHello(&client, server.port(), &error)) << error;
-    ASSERT_TRUE(client.SendBytes(c.bytes, kMessageTimeout, &error)) << error;
+    ASSERT_EQ(testing::FailureReason(client.SendBytes(c.bytes, kMessageTimeout)), "");
     if (c.shutdown) client.ShutdownSend();
     const StreamClient::Received r = client.Receive(kMessageTimeout);
     EXPECT_TRUE(std::holds_alternative<p::Error>(r.message)) << c.reason << ": " << Describe(r);

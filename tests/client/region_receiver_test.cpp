@@ -16,9 +16,8 @@ using Event = RegionReceiver::Event;
 class RegionReceiverTest : public ::testing::Test {
  protected:
   RegionReceiverTest() {
-    std::string error;
-    auto r = RegionReceiver::Create(TwoChunkBox(1), world_, 1000, &error);
-    EXPECT_TRUE(r) << error;
+    auto r = RegionReceiver::Create(TwoChunkBox(1), world_, 1000);
+    EXPECT_TRUE(r) << r.error();
     receiver_.emplace(std::move(*r));
   }
 
@@ -100,12 +99,11 @@ TEST_F(RegionReceiverTest, AcceptsAMeshoptChunkCheckedAfterDecoding) {
 TEST(RegionReceiverMeshopt, EveryTruncatedOrFlippedPayloadIsACleanBadChunk) {
   const p::WorldInfo world = FakeWorld();
   const p::ChunkData good = MeshoptChunk(world);
-  std::string error;
-  const std::string canonical = *DecodeMesh(good.mesh.str(), MeshEncoding::kMeshopt, &error);
+  const std::string canonical = *DecodeMesh(good.mesh.str(), MeshEncoding::kMeshopt);
   size_t accepted = 0;
   for (size_t n = 0; n < good.mesh.size(); ++n) {
-    auto r = RegionReceiver::Create(TwoChunkBox(1), world, 1000, &error);
-    ASSERT_TRUE(r) << error;
+    auto r = RegionReceiver::Create(TwoChunkBox(1), world, 1000);
+    ASSERT_TRUE(r) << r.error();
     p::ChunkData bad = good;
     bad.mesh = good.mesh.str().substr(0, n);
     const auto o = r->OnChunk(bad);
@@ -116,8 +114,8 @@ TEST(RegionReceiverMeshopt, EveryTruncatedOrFlippedPayloadIsACleanBadChunk) {
     std::string flipped = good.mesh.str();
     flipped[n] ^= 0x10;
     bad.mesh = flipped;
-    auto r2 = RegionReceiver::Create(TwoChunkBox(1), world, 1000, &error);
-    ASSERT_TRUE(r2) << error;
+    auto r2 = RegionReceiver::Create(TwoChunkBox(1), world, 1000);
+    ASSERT_TRUE(r2) << r2.error();
     ChunkMesh decoded;
     const auto o2 = r2->OnChunk(bad, &decoded);
     if (o2.event == Event::kChunk) {
@@ -146,9 +144,8 @@ TEST_F(RegionReceiverTest, SkippedChunksMustHaveBeenHeld) {
   // With one held entry in the region it is fine.
   p::RegionRequest held = TwoChunkBox(2);
   held.held.push_back({{1, 0, 0}, 99});
-  std::string error;
-  auto r = RegionReceiver::Create(held, world_, 1000, &error);
-  ASSERT_TRUE(r) << error;
+  auto r = RegionReceiver::Create(held, world_, 1000);
+  ASSERT_TRUE(r) << r.error();
   EXPECT_EQ(r->OnChunk(FakeChunk(world_, 2, {0, 0, 0})).event, Event::kChunk);
   EXPECT_EQ(r->OnComplete({2, 2, 1, 1, false}).event, Event::kComplete);
 }
@@ -160,9 +157,8 @@ TEST_F(RegionReceiverTest, CancelledAndErrorsEndTheRequest) {
   EXPECT_EQ(receiver_->OnChunk(FakeChunk(world_, 1, {0, 0, 0})).event, Event::kLate);
   EXPECT_EQ(receiver_->OnComplete({1, 2, 0, 0, true}).event, Event::kLate);
 
-  std::string error;
-  auto r = RegionReceiver::Create(TwoChunkBox(3), world_, 1000, &error);
-  ASSERT_TRUE(r);
+  auto r = RegionReceiver::Create(TwoChunkBox(3), world_, 1000);
+  ASSERT_TRUE(r) << r.error();
   const p::Error dup{3, p::ErrorCode::kDuplicateRequest, "open", false, p::ErrorScope::kMessage};
   EXPECT_EQ(r->OnError(dup).event, Event::kIgnored);
   EXPECT_FALSE(r->ended());
@@ -174,12 +170,12 @@ TEST_F(RegionReceiverTest, CancelledAndErrorsEndTheRequest) {
 }
 
 TEST_F(RegionReceiverTest, RefusesWhatTheServerWouldRefuse) {
-  std::string error;
   p::RegionRequest bad = TwoChunkBox(4);
   bad.box_min.x = 1e9;  // inverted and out of reach
-  EXPECT_FALSE(RegionReceiver::Create(bad, world_, 1000, &error));
-  EXPECT_FALSE(error.empty());
-  EXPECT_FALSE(RegionReceiver::Create(TwoChunkBox(5), world_, 1, &error));  // over the limit
+  const auto refused = RegionReceiver::Create(bad, world_, 1000);
+  ASSERT_FALSE(refused);
+  EXPECT_FALSE(refused.error().empty());
+  EXPECT_FALSE(RegionReceiver::Create(TwoChunkBox(5), world_, 1));  // over the limit
 }
 
 }  // namespace

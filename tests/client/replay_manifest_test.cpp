@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/common/base/failure_reason.h"
+
 namespace cave {
 namespace {
 
@@ -39,14 +41,13 @@ ReplayManifest Sample() {
 
 TEST(ReplayManifestTest, RoundTripsExactly) {
   const ReplayManifest m = Sample();
-  std::string error;
-  const std::optional<ReplayManifest> back = ManifestFromJson(ManifestToJson(m), &error);
-  ASSERT_TRUE(back) << error;
+  const Expected<ReplayManifest> back = ManifestFromJson(ManifestToJson(m));
+  ASSERT_TRUE(back) << back.error();
   EXPECT_EQ(back->world.world_name, "test");
   EXPECT_EQ(back->world.bounds_min, m.world.bounds_min);
   EXPECT_EQ(back->world.bounds_max, m.world.bounds_max);
   EXPECT_EQ(back->world.spawn, m.world.spawn);
-  EXPECT_EQ(CompareWorld(m.world, back->world), "");
+  EXPECT_EQ(testing::FailureReason(CompareWorld(m.world, back->world)), "");
   ASSERT_EQ(back->requests.size(), 2u);
   EXPECT_EQ(back->requests[0].region.radius, m.requests[0].region.radius);
   EXPECT_EQ(back->requests[0].region.focus, m.requests[0].region.focus);
@@ -63,9 +64,9 @@ TEST(ReplayManifestTest, MalformedManifestsAreRefusedWithAReason) {
     const size_t at = text.find(from);
     EXPECT_NE(at, std::string::npos) << from;
     text.replace(at, from.size(), to);
-    std::string error;
-    EXPECT_FALSE(ManifestFromJson(text, &error)) << from;
-    return error;
+    const Expected<ReplayManifest> refused = ManifestFromJson(text);
+    EXPECT_FALSE(refused) << from;
+    return testing::FailureReason(refused);
   };
   EXPECT_NE(refuse(good, "\"-1,5,-13\"", "\"-1,5\"").find("bad chunk key"), std::string::npos);
   EXPECT_NE(refuse(good, "\"ac8b3409f8effec1\"", "\"ac8b\"").find("16 hex digits"),
@@ -73,36 +74,39 @@ TEST(ReplayManifestTest, MalformedManifestsAreRefusedWithAReason) {
   EXPECT_NE(refuse(good, "\"sphere\"", "\"cone\"").find("kind"), std::string::npos);
   EXPECT_NE(refuse(good, "cave-replay-manifest", "other").find("not a"), std::string::npos);
   EXPECT_NE(refuse(good, "\"seed\": 42", "\"seed\": \"x\"").find("world.seed"), std::string::npos);
-  std::string error;
-  EXPECT_FALSE(ManifestFromJson("{", &error));
+  EXPECT_FALSE(ManifestFromJson("{"));
 }
 
 TEST(ReplayManifestTest, CompareChunksNamesTheFirstDifference) {
   const std::map<ChunkKey, uint64_t> e = {{{0, 0, 0}, 1}, {{0, 0, 1}, 2}, {{0, 1, 0}, 3}};
-  EXPECT_EQ(CompareChunks(e, e), "");
+  EXPECT_EQ(testing::FailureReason(CompareChunks(e, e)), "");
   auto a = e;
   a[{0, 0, 1}] = 7;
-  EXPECT_EQ(CompareChunks(e, a),
+  EXPECT_EQ(testing::FailureReason(CompareChunks(e, a)),
             "chunk (0, 0, 1): hash 0000000000000007, the manifest says 0000000000000002");
   a = e;
   a.erase({0, 0, 0});
-  EXPECT_EQ(CompareChunks(e, a), "chunk (0, 0, 0): missing (the manifest has 0000000000000001)");
+  EXPECT_EQ(testing::FailureReason(CompareChunks(e, a)),
+            "chunk (0, 0, 0): missing (the manifest has 0000000000000001)");
   a = e;
   a[{-1, 0, 0}] = 5;
-  EXPECT_EQ(CompareChunks(e, a), "chunk (-1, 0, 0): received but not in the manifest");
+  EXPECT_EQ(testing::FailureReason(CompareChunks(e, a)),
+            "chunk (-1, 0, 0): received but not in the manifest");
 }
 
 TEST(ReplayManifestTest, CompareWorldNamesWhatDiffers) {
   const p::WorldInfo w = Sample().world;
   p::WorldInfo other = w;
   other.generator_version = 3;
-  EXPECT_EQ(CompareWorld(w, other), "generator version: the server has 3, the manifest 2");
+  EXPECT_EQ(testing::FailureReason(CompareWorld(w, other)),
+            "generator version: the server has 3, the manifest 2");
   other = w;
   other.seed = 1;
-  EXPECT_EQ(CompareWorld(w, other), "world seed: the server has 1, the manifest 42");
+  EXPECT_EQ(testing::FailureReason(CompareWorld(w, other)),
+            "world seed: the server has 1, the manifest 42");
   other = w;
   other.world_name = "renamed";  // the name is not part of the output
-  EXPECT_EQ(CompareWorld(w, other), "");
+  EXPECT_EQ(testing::FailureReason(CompareWorld(w, other)), "");
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "common/chunk/region.h"
 #include "tests/client/server_process.h"
 #include "tests/client/test_session.h"
+#include "tests/common/base/failure_reason.h"
 
 namespace cave::test {
 namespace {
@@ -75,9 +76,9 @@ TEST(StreamControlTest, CancelMidStreamStopsTheRequest) {
   const size_t total = CountOfBox(*info, lo, hi);
   ASSERT_GE(total, 100u);
 
-  ASSERT_TRUE(client.Send(BoxRequest(1, lo, hi), kMessageTimeout, &error)) << error;
+  ASSERT_EQ(testing::FailureReason(client.Send(BoxRequest(1, lo, hi), kMessageTimeout)), "");
   ReadChunks(&client, 1, 3);
-  ASSERT_TRUE(client.Send(p::Cancel{1}, kMessageTimeout, &error)) << error;
+  ASSERT_EQ(testing::FailureReason(client.Send(p::Cancel{1}, kMessageTimeout)), "");
   size_t after = 0;
   const p::RegionComplete done = ReadToComplete(&client, 1, &after);
   EXPECT_TRUE(done.cancelled);
@@ -85,7 +86,7 @@ TEST(StreamControlTest, CancelMidStreamStopsTheRequest) {
   EXPECT_EQ(done.chunks_sent, 3 + after);
   EXPECT_LT(done.chunks_sent, total);
   // The connection goes on: the same id may be used again once complete.
-  ASSERT_TRUE(client.Send(p::Ping{42}, kMessageTimeout, &error)) << error;
+  ASSERT_EQ(testing::FailureReason(client.Send(p::Ping{42}, kMessageTimeout)), "");
   const StreamClient::Received pong = client.Receive(kMessageTimeout);
   ASSERT_EQ(pong.status, StreamClient::Status::kOk) << Describe(pong);
   ASSERT_TRUE(std::holds_alternative<p::Pong>(pong.message)) << Describe(pong);
@@ -112,7 +113,7 @@ TEST(StreamControlTest, ClientVanishingMidStreamStopsItsWork) {
   const glm::dvec3 lo = info->spawn - glm::dvec3(40, 16, 40),
                    hi = info->spawn + glm::dvec3(40, 16, 40);
   const size_t total = CountOfBox(*info, lo, hi);
-  ASSERT_TRUE(client.Send(BoxRequest(1, lo, hi), kMessageTimeout, &error)) << error;
+  ASSERT_EQ(testing::FailureReason(client.Send(BoxRequest(1, lo, hi), kMessageTimeout)), "");
   ReadChunks(&client, 1, 3);
   client.Close();
 
@@ -142,7 +143,7 @@ TEST(StreamControlTest, ShutdownSaysGoodbyeAndEndsOpenRequests) {
   const glm::dvec3 lo = info->spawn - glm::dvec3(40, 16, 40),
                    hi = info->spawn + glm::dvec3(40, 16, 40);
   const size_t total = CountOfBox(*info, lo, hi);
-  ASSERT_TRUE(client.Send(BoxRequest(1, lo, hi), kMessageTimeout, &error)) << error;
+  ASSERT_EQ(testing::FailureReason(client.Send(BoxRequest(1, lo, hi), kMessageTimeout)), "");
   ReadChunks(&client, 1, 2);
 
   const auto start = Clock::now();
@@ -211,7 +212,8 @@ TEST(StreamControlTest, SlowReaderIsHeldAtItsCapWhileAnotherStreams) {
   const glm::dvec3 slow_hi = info->spawn + glm::dvec3(40, 16, 40);
   const size_t slow_chunks = CountOfBox(*info, slow_lo, slow_hi);
   for (uint32_t id = 1; id <= kRequests; ++id) {
-    ASSERT_TRUE(slow.Send(BoxRequest(id, slow_lo, slow_hi), kMessageTimeout, &error)) << error;
+    ASSERT_EQ(testing::FailureReason(slow.Send(BoxRequest(id, slow_lo, slow_hi), kMessageTimeout)),
+              "");
   }
   // Let it generate its region and fill its caps.
   std::this_thread::sleep_for(milliseconds(1500));
@@ -242,7 +244,7 @@ TEST(StreamControlTest, SlowReaderIsHeldAtItsCapWhileAnotherStreams) {
   // The slow reader was held, not dropped: it cancels everything and hears the end of
   // every request (requests that had already completed answer UNKNOWN_REQUEST).
   for (uint32_t id = 1; id <= kRequests; ++id) {
-    ASSERT_TRUE(slow.Send(p::Cancel{id}, kMessageTimeout, &error)) << error;
+    ASSERT_EQ(testing::FailureReason(slow.Send(p::Cancel{id}, kMessageTimeout)), "");
   }
   size_t received = 0, completed = 0, cancelled = 0, unknown = 0;
   while (completed < kRequests) {

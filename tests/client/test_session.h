@@ -66,7 +66,9 @@ inline std::string Describe(const StreamClient::Received& r) {
 
 // Connects to the test server on 127.0.0.1.
 inline bool Connect(StreamClient* client, uint16_t port, std::string* error) {
-  return client->Connect("127.0.0.1", port, kMessageTimeout, error);
+  const Status connected = client->Connect("127.0.0.1", port, kMessageTimeout);
+  if (!connected) *error = connected.error();
+  return connected.has_value();
 }
 
 // Connects and completes the handshake; the server's WorldInfo, or std::nullopt with
@@ -74,7 +76,10 @@ inline bool Connect(StreamClient* client, uint16_t port, std::string* error) {
 inline std::optional<p::WorldInfo> ConnectAndHello(StreamClient* client, uint16_t port,
                                                    std::string* error) {
   if (!Connect(client, port, error)) return std::nullopt;
-  if (!client->Send(p::Hello{p::kProtocolVersion, "integration test"}, kMessageTimeout, error)) {
+  if (Status sent =
+          client->Send(p::Hello{p::kProtocolVersion, "integration test"}, kMessageTimeout);
+      !sent) {
+    *error = sent.error();
     return std::nullopt;
   }
   const StreamClient::Received r = client->Receive(kMessageTimeout);

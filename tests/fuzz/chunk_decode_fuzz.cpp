@@ -36,23 +36,22 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       data[0] % 2 == 0 ? cave::MeshEncoding::kMeshopt : cave::MeshEncoding::kRaw;
   // A copy of exactly the payload, so that ASan sees any read past its end.
   const std::string payload(reinterpret_cast<const char*>(data) + 1, size - 1);
-  std::string error;
   // A small triangle cap keeps hostile counts from making the fuzzer allocate gigabytes.
-  const auto canonical = cave::DecodeMesh(payload, encoding, &error, 1u << 16);
+  const auto canonical = cave::DecodeMesh(payload, encoding, 1u << 16);
   if (!canonical) {
-    Check(!error.empty(), "a decode failure without a reason");
+    Check(!canonical.error().empty(), "a decode failure without a reason");
     return 0;
   }
   uint32_t version = 0;
-  const auto mesh = cave::DecodeChunk(*canonical, &version, &error, 1u << 16);
+  const auto mesh = cave::DecodeChunk(*canonical, &version, 1u << 16);
   if (!mesh) {
-    Check(!error.empty(), "a canonical decode failure without a reason");
+    Check(!mesh.error().empty(), "a canonical decode failure without a reason");
     return 0;
   }
   if (encoding == cave::MeshEncoding::kMeshopt) {
     Check(cave::EncodeChunk(*mesh, version) == *canonical, "canonical bytes do not re-encode");
     const std::string again = cave::EncodeMesh(*canonical, cave::MeshEncoding::kMeshopt);
-    const auto back = cave::DecodeMesh(again, cave::MeshEncoding::kMeshopt, &error, 1u << 16);
+    const auto back = cave::DecodeMesh(again, cave::MeshEncoding::kMeshopt, 1u << 16);
     Check(back && *back == *canonical, "meshopt does not round-trip what it decoded");
   }
   return 0;

@@ -79,9 +79,8 @@ using Receivers = std::map<uint32_t, cave::RegionReceiver>;
 void CheckSent(const cave::testing::FakeOutput& out, size_t* checked, Receivers* receivers) {
   for (; *checked < out.sent.size(); ++*checked) {
     const p::ServerMessage& m = out.sent[*checked];
-    std::string error;
     const std::string bytes = cave::SerializeServerMessage(m);
-    const auto back = cave::ParseServerMessage(bytes, &error);
+    const auto back = cave::ParseServerMessage(bytes);
     Check(back.has_value(), "a sent message does not parse back");
     Check(back->index() == m.index(), "a sent message changed kind");
     cave::RegionReceiver::Outcome o;
@@ -126,12 +125,10 @@ void TrackRequest(const p::RegionRequest& request, const p::WorldInfo& world,
     // Refused (or a duplicate id), or the connection ended (e.g. no Hello yet).
     if (e && (e->request_id == request.request_id || e->fatal)) return;
   }
-  std::string error;
-  auto receiver =
-      cave::RegionReceiver::Create(request, world, config.max_chunks_per_request, &error);
+  auto receiver = cave::RegionReceiver::Create(request, world, config.max_chunks_per_request);
   if (!receiver) {
     std::fprintf(stderr, "request_fuzz: the server accepted what the client refuses: %s\n",
-                 error.c_str());
+                 receiver.error().c_str());
     std::abort();
   }
   receivers->insert_or_assign(request.request_id, std::move(*receiver));
@@ -184,15 +181,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
           more = false;
           break;
         case cave::FrameDecoder::Status::kFrame: {
-          std::string error;
-          if (auto message = cave::ParseClientMessage(payload, &error)) {
+          if (auto message = cave::ParseClientMessage(payload)) {
             const size_t first_new = out.sent.size();
             handler.OnMessage(*message);
             if (const auto* r = std::get_if<p::RegionRequest>(&*message)) {
               TrackRequest(*r, world, config, out, first_new, &receivers);
             }
           } else {
-            handler.OnBadMessage(error);
+            handler.OnBadMessage(message.error());
           }
           break;
         }

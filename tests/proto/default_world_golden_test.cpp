@@ -34,11 +34,10 @@ std::vector<ChunkKey> GoldenKeys(const World& world) {
 }
 
 TEST(DefaultWorldGolden, ChunkHashesMatchTheGoldenFile) {
-  std::string error;
-  const auto spec = LoadWorldSpec("default", &error);
-  ASSERT_TRUE(spec) << error;
-  const auto world = World::Build(*spec, &error);
-  ASSERT_TRUE(world) << error;
+  const auto spec = LoadWorldSpec("default");
+  ASSERT_TRUE(spec) << spec.error();
+  const auto world = World::Build(*spec);
+  ASSERT_TRUE(world) << world.error();
   const WorldField field(*world);
   std::ostringstream actual;
   actual << "# generator_version " << kGeneratorVersion << "\n";

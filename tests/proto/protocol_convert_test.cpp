@@ -13,37 +13,34 @@ namespace p = protocol;
 
 TEST(ProtocolConvert, EncodingsRoundTripThroughHelloAndWorldInfo) {
   p::Hello hello{p::kProtocolVersion, "c", {MeshEncoding::kMeshopt, MeshEncoding::kRaw}};
-  std::string error;
-  const auto back = ParseClientMessage(SerializeClientMessage(hello), &error);
-  ASSERT_TRUE(back) << error;
+  const auto back = ParseClientMessage(SerializeClientMessage(hello));
+  ASSERT_TRUE(back) << back.error();
   EXPECT_EQ(std::get<p::Hello>(*back).encodings, hello.encodings);
 
   p::WorldInfo info;
   info.encodings = {MeshEncoding::kRaw, static_cast<MeshEncoding>(77)};
-  const auto parsed = ParseServerMessage(SerializeServerMessage(info), &error);
-  ASSERT_TRUE(parsed) << error;
+  const auto parsed = ParseServerMessage(SerializeServerMessage(info));
+  ASSERT_TRUE(parsed) << parsed.error();
   EXPECT_EQ(std::get<p::WorldInfo>(*parsed).encodings, info.encodings);  // unknown kept
 }
 
 TEST(ProtocolConvert, AHelloListsAtMostSixteenEncodings) {
   p::Hello hello;
   hello.encodings.assign(1000, MeshEncoding::kMeshopt);
-  std::string error;
-  const auto back = ParseClientMessage(SerializeClientMessage(hello), &error);
-  ASSERT_TRUE(back) << error;
+  const auto back = ParseClientMessage(SerializeClientMessage(hello));
+  ASSERT_TRUE(back) << back.error();
   EXPECT_EQ(std::get<p::Hello>(*back).encodings.size(), 16u);
 }
 
 TEST(ProtocolConvert, ChunksCarryTheirEncoding) {
   p::ChunkData chunk{3, {1, -2, 3}, 0x1234, false, std::string("CVMZ..."), MeshEncoding::kMeshopt};
-  std::string error;
-  const auto back = ParseServerMessage(SerializeServerMessage(chunk), &error);
-  ASSERT_TRUE(back) << error;
+  const auto back = ParseServerMessage(SerializeServerMessage(chunk));
+  ASSERT_TRUE(back) << back.error();
   const auto& c = std::get<p::ChunkData>(*back);
   EXPECT_EQ(c.encoding, MeshEncoding::kMeshopt);
   EXPECT_EQ(c.mesh, "CVMZ...");
   chunk.encoding = static_cast<MeshEncoding>(5);
-  EXPECT_FALSE(ParseServerMessage(SerializeServerMessage(chunk), &error));
+  EXPECT_FALSE(ParseServerMessage(SerializeServerMessage(chunk)));
 }
 
 TEST(ProtocolConvert, ChunkFrameHeadPlusMeshIsTheWholeFrame) {

@@ -9,11 +9,13 @@
 
 #include "common/noise/prng.h"
 #include "common/world/world.h"
+#include "tests/common/base/failure_reason.h"
 #include "tests/common/world/world_test_util.h"
 
 namespace cave {
 namespace {
 
+using testing::FailureReason;
 using testing::SpecBits;
 
 // A spec with every field away from its default and every primitive kind.
@@ -68,28 +70,27 @@ void WriteFile(const std::string& path, const std::string& text) {
 
 TEST(WorldSpecConvertTest, RoundTripsEveryField) {
   const WorldSpec spec = Everything();
-  ASSERT_FALSE(CheckWorldSpec(spec));
+  ASSERT_TRUE(CheckWorldSpec(spec).has_value());
   std::string error;
-  const std::optional<WorldSpec> back = WorldSpecFromProto(WorldSpecToProto(spec), &error);
-  ASSERT_TRUE(back) << error;
+  const Expected<WorldSpec> back = WorldSpecFromProto(WorldSpecToProto(spec));
+  ASSERT_TRUE(back) << back.error();
   EXPECT_EQ(back->name, spec.name);
   EXPECT_EQ(SpecBits(*back), SpecBits(spec));
 
   // Through the wire form too.
   pb::WorldSpec parsed;
   ASSERT_TRUE(parsed.ParseFromString(WorldSpecToProto(spec).SerializeAsString()));
-  const std::optional<WorldSpec> wire = WorldSpecFromProto(parsed, &error);
-  ASSERT_TRUE(wire) << error;
+  const Expected<WorldSpec> wire = WorldSpecFromProto(parsed);
+  ASSERT_TRUE(wire) << wire.error();
   EXPECT_EQ(SpecBits(*wire), SpecBits(spec));
 }
 
 TEST(WorldSpecConvertTest, AbsentFieldsTakeTheDomainDefaultsAndSeedsStayUnset) {
   std::string error;
-  const std::optional<WorldSpec> s = ParseWorldSpecText(
+  const Expected<WorldSpec> s = ParseWorldSpecText(
       "seed: 5\nprimitives { sphere { radius: 4 } chamber: true }\n"
-      "primitives { cylinder { half_length: 2 radius: 1 } seed: 0 }\n",
-      &error);
-  ASSERT_TRUE(s) << error;
+      "primitives { cylinder { half_length: 2 radius: 1 } seed: 0 }\n");
+  ASSERT_TRUE(s) << s.error();
   WorldSpec want;
   want.seed = 5;
   want.primitives = {
@@ -106,38 +107,39 @@ TEST(WorldSpecConvertTest, AbsentFieldsTakeTheDomainDefaultsAndSeedsStayUnset) {
 
 TEST(WorldSpecConvertTest, LayoutMessageEnablesTheLayoutWithDefaults) {
   std::string error;
-  std::optional<WorldSpec> s = ParseWorldSpecText("layout { levels: 2 }", &error);
-  ASSERT_TRUE(s) << error;
+  Expected<WorldSpec> s = ParseWorldSpecText("layout { levels: 2 }");
+  ASSERT_TRUE(s) << s.error();
   WorldSpec want;
   want.layout.enabled = true;
   want.layout.levels = 2;
   EXPECT_EQ(SpecBits(*s), SpecBits(want));
-  s = ParseWorldSpecText("layout { enabled: false } primitives { sphere { radius: 1 } }", &error);
-  ASSERT_TRUE(s) << error;
+  s = ParseWorldSpecText("layout { enabled: false } primitives { sphere { radius: 1 } }");
+  ASSERT_TRUE(s) << s.error();
   EXPECT_FALSE(s->layout.enabled);
 }
 
 TEST(WorldSpecConvertTest, CylinderAxisIsNormalised) {
   std::string error;
-  std::optional<WorldSpec> s = ParseWorldSpecText(
-      "primitives { cylinder { axis { x: 3 z: 4 } half_length: 2 radius: 1 } }", &error);
-  ASSERT_TRUE(s) << error;
+  Expected<WorldSpec> s =
+      ParseWorldSpecText("primitives { cylinder { axis { x: 3 z: 4 } half_length: 2 radius: 1 } }");
+  ASSERT_TRUE(s) << s.error();
   EXPECT_EQ(std::get<Cylinder>(s->primitives[0].shape).axis, glm::dvec3(0.6, 0.0, 0.8));
-  s = ParseWorldSpecText("primitives { cylinder { axis { } half_length: 2 radius: 1 } }", &error);
-  EXPECT_FALSE(s);
+  s = ParseWorldSpecText("primitives { cylinder { axis { } half_length: 2 radius: 1 } }");
+  ASSERT_FALSE(s);
+  error = s.error();
   EXPECT_NE(error.find("primitive 0: cylinder axis"), std::string::npos) << error;
 }
 
 TEST(WorldSpecConvertTest, DefaultWorldMatchesItsDescription) {
   std::string error;
-  const std::optional<WorldSpec> spec = LoadWorldSpec("default", &error);
-  ASSERT_TRUE(spec) << error;
+  const Expected<WorldSpec> spec = LoadWorldSpec("default");
+  ASSERT_TRUE(spec) << spec.error();
   EXPECT_EQ(spec->name, "default");
   EXPECT_TRUE(spec->layout.enabled);
   EXPECT_TRUE(spec->speleothems);
 
-  const std::optional<World> world = World::Build(*spec, &error);
-  ASSERT_TRUE(world) << error;
+  const Expected<World> world = World::Build(*spec);
+  ASSERT_TRUE(world) << world.error();
   const auto& prims = world->primitives();
   EXPECT_GE(std::count_if(prims.begin(), prims.end(), [](const auto& p) { return p.chamber; }),
             300);
@@ -150,45 +152,55 @@ TEST(WorldSpecConvertTest, DefaultWorldMatchesItsDescription) {
 
 TEST(WorldSpecConvertTest, ParseErrorsNameTheLine) {
   std::string error;
-  EXPECT_FALSE(ParseWorldSpecText("seed: 1\nvoxel_size: abc\n", &error));
+  error = FailureReason(ParseWorldSpecText("seed: 1\nvoxel_size: abc\n"));
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("line 2, column 13"), std::string::npos) << error;
-  EXPECT_FALSE(ParseWorldSpecText("seed: 1\n\nno_such_field: 3\n", &error));
+  error = FailureReason(ParseWorldSpecText("seed: 1\n\nno_such_field: 3\n"));
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("line 3"), std::string::npos) << error;
   EXPECT_NE(error.find("no_such_field"), std::string::npos) << error;
 }
 
 TEST(WorldSpecConvertTest, RejectsUntrustedValues) {
   std::string error;
-  EXPECT_FALSE(ParseWorldSpecText("voxel_size: nan layout { }", &error));
+  error = FailureReason(ParseWorldSpecText("voxel_size: nan layout { }"));
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("voxel_size"), std::string::npos) << error;
-  EXPECT_FALSE(ParseWorldSpecText("layout { chamber_radius { max: inf } }", &error));
+  error = FailureReason(ParseWorldSpecText("layout { chamber_radius { max: inf } }"));
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("chamber radii"), std::string::npos) << error;
-  EXPECT_FALSE(ParseWorldSpecText("chunk_size: 33 layout { }", &error));
-  EXPECT_FALSE(ParseWorldSpecText("primitives { core: 0.5 }", &error));
+  error = FailureReason(ParseWorldSpecText("chunk_size: 33 layout { }"));
+  EXPECT_FALSE(error.empty());
+  error = FailureReason(ParseWorldSpecText("primitives { core: 0.5 }"));
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("primitive 0: no shape"), std::string::npos) << error;
-  EXPECT_FALSE(ParseWorldSpecText("", &error));  // nothing to generate
+  error = FailureReason(ParseWorldSpecText(""));
+  EXPECT_FALSE(error.empty());  // nothing to generate
   EXPECT_NE(error.find("no primitives"), std::string::npos) << error;
 
   pb::WorldSpec proto = WorldSpecToProto(Everything());
   proto.mutable_noise()->set_kind(static_cast<pb::NoiseKind>(7));
-  EXPECT_FALSE(WorldSpecFromProto(proto, &error));
+  error = FailureReason(WorldSpecFromProto(proto));
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("unknown kind 7"), std::string::npos) << error;
   proto = WorldSpecToProto(Everything());
   for (int i = 0; i <= kMaxSpeleothemFamilies; ++i) proto.mutable_speleothems()->add_families();
-  EXPECT_FALSE(WorldSpecFromProto(proto, &error));
+  error = FailureReason(WorldSpecFromProto(proto));
+  EXPECT_FALSE(error.empty());
 }
 
 TEST(WorldSpecConvertTest, LoadsFiles) {
   const std::string path = TempPath("default_copy.textproto");
   WriteFile(path, std::string(DefaultWorldText()));
   std::string error;
-  const std::optional<WorldSpec> from_file = LoadWorldSpec(path, &error);
-  ASSERT_TRUE(from_file) << error;
-  EXPECT_EQ(SpecBits(*from_file), SpecBits(*LoadWorldSpec("default", &error)));
+  const Expected<WorldSpec> from_file = LoadWorldSpec(path);
+  ASSERT_TRUE(from_file) << from_file.error();
+  EXPECT_EQ(SpecBits(*from_file), SpecBits(*LoadWorldSpec("default")));
 
   const std::string bad = TempPath("bad.textproto");
   WriteFile(bad, "seed: 1\nbias: 2\nlayout { }\n");
-  EXPECT_FALSE(LoadWorldSpec(bad, &error));
+  error = FailureReason(LoadWorldSpec(bad));
+  EXPECT_FALSE(error.empty());
   EXPECT_EQ(error.rfind(bad + ": ", 0), 0u) << error;
   EXPECT_NE(error.find("bias"), std::string::npos) << error;
 }
@@ -196,22 +208,25 @@ TEST(WorldSpecConvertTest, LoadsFiles) {
 TEST(WorldSpecConvertTest, FileErrors) {
   std::string error;
   const std::string missing = TempPath("does_not_exist.textproto");
-  EXPECT_FALSE(LoadWorldSpec(missing, &error));
+  error = FailureReason(LoadWorldSpec(missing));
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find(missing), std::string::npos) << error;
   EXPECT_NE(error.find("No such file"), std::string::npos) << error;
 
-  EXPECT_FALSE(LoadWorldSpec(TempPath(""), &error));  // the directory itself
+  error = FailureReason(LoadWorldSpec(TempPath("")));
+  EXPECT_FALSE(error.empty());  // the directory itself
   EXPECT_NE(error.find("directory"), std::string::npos) << error;
 
   // One byte over the cap: rejected before parsing (the text is a valid comment).
   const std::string big = TempPath("big.textproto");
   WriteFile(big, "layout { }\n#" + std::string(kMaxWorldFileBytes - 11, 'x'));
   ASSERT_EQ(std::filesystem::file_size(big), kMaxWorldFileBytes + 1);
-  EXPECT_FALSE(LoadWorldSpec(big, &error));
+  error = FailureReason(LoadWorldSpec(big));
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("larger than"), std::string::npos) << error;
   // At the cap it parses.
   std::filesystem::resize_file(big, kMaxWorldFileBytes);
-  EXPECT_TRUE(LoadWorldSpec(big, &error)) << error;
+  EXPECT_EQ(FailureReason(LoadWorldSpec(big)), "");
   std::filesystem::remove(big);
 }
 

@@ -28,16 +28,15 @@ TEST(ServerConfig, DefaultsAreTheDocumentedLimits) {
 
 TEST(ServerConfig, ParsesKeyValueLinesWithComments) {
   ServerConfig c;
-  std::string error;
-  ASSERT_TRUE(
-      ParseServerConfigText("# limits for a test\n"
-                            "\n"
-                            "  max_chunks_in_flight = 3   # tight\n"
-                            "max_send_queue_bytes=65536\r\n"
-                            "host = 0.0.0.0\n"
-                            "worker_threads = 2\n",
-                            &c, &error))
-      << error;
+  const Status parsed = ParseServerConfigText(
+      "# limits for a test\n"
+      "\n"
+      "  max_chunks_in_flight = 3   # tight\n"
+      "max_send_queue_bytes=65536\r\n"
+      "host = 0.0.0.0\n"
+      "worker_threads = 2\n",
+      &c);
+  ASSERT_TRUE(parsed) << parsed.error();
   EXPECT_EQ(c.max_chunks_in_flight, 3u);
   EXPECT_EQ(c.max_send_queue_bytes, 65536u);
   EXPECT_EQ(c.host, "0.0.0.0");
@@ -63,9 +62,9 @@ TEST(ServerConfig, ErrorsNameTheLine) {
   };
   for (const auto& t : cases) {
     ServerConfig c;
-    std::string error;
-    EXPECT_FALSE(ParseServerConfigText(t.text, &c, &error)) << t.text;
-    EXPECT_EQ(error, t.error);
+    const Status parsed = ParseServerConfigText(t.text, &c);
+    ASSERT_FALSE(parsed) << t.text;
+    EXPECT_EQ(parsed.error(), t.error);
   }
 }
 
@@ -78,19 +77,20 @@ TEST(ServerConfig, FlagsOverrideTheFile) {
     f << "cache_mb = 64\nport = 9000\n";
   }
   ServerConfig c;
-  std::string error;
-  ASSERT_TRUE(LoadServerConfigFile(path, &c, &error)) << error;
+  const Status loaded = LoadServerConfigFile(path, &c);
+  ASSERT_TRUE(loaded) << loaded.error();
   EXPECT_EQ(c.cache_mb, 64u);
-  ASSERT_TRUE(SetServerConfigValue("port", "0", &c, &error)) << error;  // as --port 0
+  const Status set = SetServerConfigValue("port", "0", &c);  // as --port 0
+  ASSERT_TRUE(set) << set.error();
   EXPECT_EQ(c.port, 0u);
   EXPECT_EQ(c.cache_mb, 64u);
 }
 
 TEST(ServerConfig, FileErrorsStartWithThePath) {
   ServerConfig c;
-  std::string error;
-  EXPECT_FALSE(LoadServerConfigFile("/nonexistent/cave.conf", &c, &error));
-  EXPECT_EQ(error, "/nonexistent/cave.conf: cannot open");
+  const Status missing = LoadServerConfigFile("/nonexistent/cave.conf", &c);
+  ASSERT_FALSE(missing);
+  EXPECT_EQ(missing.error(), "/nonexistent/cave.conf: cannot open");
   const std::filesystem::path dir = CAVE_TEST_TMPDIR;
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "server_config_bad.conf").string();
@@ -98,8 +98,10 @@ TEST(ServerConfig, FileErrorsStartWithThePath) {
     std::ofstream f(path);
     f << "idle_timeout_ms = 5\n";
   }
-  EXPECT_FALSE(LoadServerConfigFile(path, &c, &error));
-  EXPECT_EQ(error, path + ": line 1: bad value for idle_timeout_ms: 5 is outside [10, 3600000]");
+  const Status bad = LoadServerConfigFile(path, &c);
+  ASSERT_FALSE(bad);
+  EXPECT_EQ(bad.error(),
+            path + ": line 1: bad value for idle_timeout_ms: 5 is outside [10, 3600000]");
 }
 
 }  // namespace

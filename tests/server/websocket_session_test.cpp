@@ -46,9 +46,8 @@ class FakeLink : public WebSocketLink {
     changed.notify_all();
     changed.wait(lock, [&] { return open_gate || broken; });
     if (broken) return false;
-    std::string error;
-    auto m = ParseServerMessage(payload, &error);
-    EXPECT_TRUE(m.has_value()) << error;
+    auto m = ParseServerMessage(payload);
+    EXPECT_TRUE(m.has_value()) << m.error();
     if (m) sent.push_back(*m);
     changed.notify_all();
     return true;

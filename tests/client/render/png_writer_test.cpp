@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/common/base/failure_reason.h"
+
 namespace cave {
 namespace {
 
@@ -30,8 +32,8 @@ Image Gradient() {
 
 TEST(PngWriterTest, WritesAPngFile) {
   const std::string path = TempPath("gradient.png");
-  std::string error;
-  ASSERT_TRUE(WritePng(Gradient(), path, &error)) << error;
+  const Status written = WritePng(Gradient(), path);
+  ASSERT_TRUE(written) << written.error();
   const std::string bytes = ReadBytes(path);
   ASSERT_GT(bytes.size(), 33u);
   EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
@@ -42,22 +44,24 @@ TEST(PngWriterTest, WritesAPngFile) {
   EXPECT_EQ(bytes[25], 2);
   // Same image, same bytes.
   const std::string again = TempPath("gradient_again.png");
-  ASSERT_TRUE(WritePng(Gradient(), again, &error)) << error;
+  const Status written_again = WritePng(Gradient(), again);
+  ASSERT_TRUE(written_again) << written_again.error();
   EXPECT_EQ(ReadBytes(again), bytes);
 }
 
 TEST(PngWriterTest, FailsCleanly) {
-  std::string error;
   const std::string bad = TempPath("no/such/dir/x.png");
-  EXPECT_FALSE(WritePng(Gradient(), bad, &error));
+  std::string error = testing::FailureReason(WritePng(Gradient(), bad));
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find(bad), std::string::npos) << error;
   EXPECT_NE(error.find("No such file"), std::string::npos) << error;
-  EXPECT_FALSE(WritePng(Image{}, TempPath("empty.png"), &error));
+  error = testing::FailureReason(WritePng(Image{}, TempPath("empty.png")));
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("empty"), std::string::npos) << error;
   EXPECT_FALSE(std::filesystem::exists(TempPath("empty.png")));
   Image broken = Gradient();
   broken.pixels.pop_back();
-  EXPECT_FALSE(WritePng(broken, TempPath("broken.png"), &error));
+  EXPECT_FALSE(WritePng(broken, TempPath("broken.png")));
 }
 
 }  // namespace

@@ -57,10 +57,9 @@ std::string Strip(int n, int32_t span) {
 }
 
 std::string MustDecode(const std::string& payload) {
-  std::string error;
-  std::optional<std::string> out = DecodeMesh(payload, MeshEncoding::kMeshopt, &error);
-  EXPECT_TRUE(out) << error;
-  return out.value_or("");
+  Expected<std::string> out = DecodeMesh(payload, MeshEncoding::kMeshopt);
+  EXPECT_TRUE(out) << out.error();
+  return out ? *std::move(out) : std::string();
 }
 
 TEST(ChunkCodec, NamesRoundTrip) {
@@ -85,8 +84,9 @@ TEST(ChunkCodec, MeshoptDecodesToTheCanonicalBytesExactly) {
 TEST(ChunkCodec, RawIsTheCanonicalBytes) {
   const std::string& canonical = Chunks().front();
   EXPECT_EQ(EncodeMesh(canonical, MeshEncoding::kRaw), canonical);
-  std::string error;
-  EXPECT_EQ(DecodeMesh(canonical, MeshEncoding::kRaw, &error), canonical);
+  const Expected<std::string> raw = DecodeMesh(canonical, MeshEncoding::kRaw);
+  ASSERT_TRUE(raw);
+  EXPECT_EQ(*raw, canonical);
 }
 
 TEST(ChunkCodec, EmptyAndWideChunksRoundTrip) {
@@ -129,12 +129,11 @@ TEST(ChunkCodec, EveryTruncationIsACleanError) {
   for (size_t n = 0; n < payload.size(); ++n) {
     // A copy of exactly n bytes, so that ASan sees any read past its end.
     const std::string cut(payload.data(), n);
-    std::string error;
-    EXPECT_FALSE(DecodeMesh(cut, MeshEncoding::kMeshopt, &error)) << n;
-    EXPECT_FALSE(error.empty());
+    const Expected<std::string> out = DecodeMesh(cut, MeshEncoding::kMeshopt);
+    ASSERT_FALSE(out) << n;
+    EXPECT_FALSE(out.error().empty());
   }
-  std::string error;
-  EXPECT_FALSE(DecodeMesh(payload + "x", MeshEncoding::kMeshopt, &error));
+  EXPECT_FALSE(DecodeMesh(payload + "x", MeshEncoding::kMeshopt));
 }
 
 TEST(ChunkCodec, BitFlipsAreCaughtByTheDecoderOrTheHash) {
@@ -148,11 +147,10 @@ TEST(ChunkCodec, BitFlipsAreCaughtByTheDecoderOrTheHash) {
       for (int f = 0; f < flips; ++f)
         bad[rng() % bad.size()] ^= static_cast<char>(1 << (rng() % 8));
       if (bad == payload) continue;
-      std::string error;
-      const std::optional<std::string> out = DecodeMesh(bad, MeshEncoding::kMeshopt, &error);
+      const Expected<std::string> out = DecodeMesh(bad, MeshEncoding::kMeshopt);
       if (!out) {
         ++decode_errors;
-        EXPECT_FALSE(error.empty());
+        EXPECT_FALSE(out.error().empty());
       } else if (*out != canonical) {
         // Header fields outside the zstd frame survive decoding; the canonical bytes
         // then differ, so the content hash refuses the chunk.
@@ -166,18 +164,17 @@ TEST(ChunkCodec, BitFlipsAreCaughtByTheDecoderOrTheHash) {
 
 TEST(ChunkCodec, HostileHeadersAreRefused) {
   std::string payload = EncodeMesh(Chunks().front(), MeshEncoding::kMeshopt);
-  std::string error;
   auto with_u32 = [&](size_t at, uint32_t v) {
     std::string bad = payload;
     for (int i = 0; i < 4; ++i) bad[at + i] = static_cast<char>(v >> (8 * i));
     return bad;
   };
-  EXPECT_FALSE(DecodeMesh(with_u32(28, 1u << 30), MeshEncoding::kMeshopt, &error));     // T huge
-  EXPECT_FALSE(DecodeMesh(with_u32(24, 0xffffffffu), MeshEncoding::kMeshopt, &error));  // V huge
-  EXPECT_FALSE(DecodeMesh(with_u32(44, 12), MeshEncoding::kMeshopt, &error));           // stride
-  EXPECT_FALSE(DecodeMesh(with_u32(48, 0xfffffff0u), MeshEncoding::kMeshopt, &error));  // A
-  EXPECT_FALSE(DecodeMesh(with_u32(32, 0x7fffffffu), MeshEncoding::kMeshopt, &error));  // base
-  EXPECT_FALSE(DecodeMesh(payload, static_cast<MeshEncoding>(7), &error));
+  EXPECT_FALSE(DecodeMesh(with_u32(28, 1u << 30), MeshEncoding::kMeshopt));     // T huge
+  EXPECT_FALSE(DecodeMesh(with_u32(24, 0xffffffffu), MeshEncoding::kMeshopt));  // V huge
+  EXPECT_FALSE(DecodeMesh(with_u32(44, 12), MeshEncoding::kMeshopt));           // stride
+  EXPECT_FALSE(DecodeMesh(with_u32(48, 0xfffffff0u), MeshEncoding::kMeshopt));  // A
+  EXPECT_FALSE(DecodeMesh(with_u32(32, 0x7fffffffu), MeshEncoding::kMeshopt));  // base
+  EXPECT_FALSE(DecodeMesh(payload, static_cast<MeshEncoding>(7)));
 }
 
 // A small payload whose zstd frame would expand to megabytes (zeros compress
@@ -196,9 +193,9 @@ TEST(ChunkCodec, ADecompressionBombIsRefusedUpFront) {
   std::string frame(ZSTD_compressBound(zeros.size()), '\0');
   frame.resize(ZSTD_compress(frame.data(), frame.size(), zeros.data(), zeros.size(), 3));
   ASSERT_LT(frame.size(), zeros.size() / 256);
-  std::string error;
-  EXPECT_FALSE(DecodeMesh(payload + frame, MeshEncoding::kMeshopt, &error));
-  EXPECT_NE(error.find("implausible"), std::string::npos) << error;
+  const Expected<std::string> out = DecodeMesh(payload + frame, MeshEncoding::kMeshopt);
+  ASSERT_FALSE(out);
+  EXPECT_NE(out.error().find("implausible"), std::string::npos) << out.error();
 }
 
 }  // namespace

@@ -203,17 +203,16 @@ TEST(ChunkGenerator, EncodingRoundTripsAndHashesTheBytes) {
   ASSERT_FALSE(c.mesh.empty());
   const std::string bytes = EncodeChunk(c.mesh, kGeneratorVersion);
   uint32_t version = 0;
-  std::string error;
-  const auto decoded = DecodeChunk(bytes, &version, &error);
-  ASSERT_TRUE(decoded) << error;
+  const auto decoded = DecodeChunk(bytes, &version);
+  ASSERT_TRUE(decoded) << decoded.error();
   EXPECT_EQ(version, kGeneratorVersion);
   EXPECT_EQ(EncodeChunk(*decoded, version), bytes);
   EXPECT_EQ(HashBytes(bytes), c.hash);
   // Malformed input is rejected, never trusted.
-  EXPECT_FALSE(DecodeChunk(bytes.substr(0, bytes.size() - 1), &version, &error));
+  EXPECT_FALSE(DecodeChunk(bytes.substr(0, bytes.size() - 1), &version));
   std::string bad = bytes;
   bad[0] = 'X';
-  EXPECT_FALSE(DecodeChunk(bad, &version, &error));
+  EXPECT_FALSE(DecodeChunk(bad, &version));
 }
 
 }  // namespace
@@ -229,12 +228,11 @@ TEST(ChunkEncoding, EmptyChunksRoundTrip) {
   const std::string bytes = EncodeChunk(empty, kGeneratorVersion);
   EXPECT_EQ(bytes.size(), 32u);
   uint32_t version = 0;
-  std::string error;
-  const auto decoded = DecodeChunk(bytes, &version, &error);
-  ASSERT_TRUE(decoded) << error;
+  const auto decoded = DecodeChunk(bytes, &version);
+  ASSERT_TRUE(decoded) << decoded.error();
   EXPECT_TRUE(decoded->empty());
   EXPECT_EQ(decoded->key, empty.key);
-  EXPECT_FALSE(DecodeChunk(bytes.substr(0, 31), &version, &error));
+  EXPECT_FALSE(DecodeChunk(bytes.substr(0, 31), &version));
 }
 
 }  // namespace

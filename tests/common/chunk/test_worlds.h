@@ -53,9 +53,8 @@ inline WorldSpec ThesisSphereSpec(int n, double model_frequency, int octaves, ui
 }
 
 inline World MustBuild(const WorldSpec& spec) {
-  std::string error;
-  std::optional<World> w = World::Build(spec, &error);
-  if (!w) ADD_FAILURE() << "World::Build: " << error;
+  Expected<World> w = World::Build(spec);
+  if (!w) ADD_FAILURE() << "World::Build: " << w.error();
   return std::move(*w);
 }
 

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/common/base/failure_reason.h"
+
 namespace cave {
 namespace {
 
@@ -39,10 +41,10 @@ TEST(MeshWriterTest, PlyRoundTripIsBitExact) {
   for (bool with_normals : {false, true}) {
     const Mesh m = Tetrahedron(with_normals);
     const std::string path = TempPath(with_normals ? "normals.ply" : "plain.ply");
-    std::string error;
-    ASSERT_TRUE(WriteMesh(m, path, &error)) << error;
-    const std::optional<Mesh> back = ReadPly(path, &error);
-    ASSERT_TRUE(back.has_value()) << error;
+    const Status written = WriteMesh(m, path);
+    ASSERT_TRUE(written) << written.error();
+    const Expected<Mesh> back = ReadPly(path);
+    ASSERT_TRUE(back.has_value()) << back.error();
     EXPECT_EQ(back->positions, m.positions);
     EXPECT_EQ(back->normals, m.normals);
     EXPECT_EQ(back->triangles, m.triangles);
@@ -57,26 +59,32 @@ TEST(MeshWriterTest, PlyRoundTripIsBitExact) {
 
 TEST(MeshWriterTest, ReadPlyRejectsCorruptFiles) {
   const std::string path = TempPath("corrupt.ply");
+  const Status written = WriteMesh(Tetrahedron(false), path);
+  ASSERT_TRUE(written) << written.error();
   std::string error;
-  ASSERT_TRUE(WriteMesh(Tetrahedron(false), path, &error)) << error;
   std::string bytes = ReadText(path);
   {
     std::ofstream(path, std::ios::binary) << bytes.substr(0, bytes.size() - 1);  // truncated
   }
-  EXPECT_FALSE(ReadPly(path, &error).has_value());
+  error = testing::FailureReason(ReadPly(path));
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("size"), std::string::npos) << error;
   bytes[bytes.size() - 13] = 4;  // last face claims four indices
   { std::ofstream(path, std::ios::binary) << bytes; }
-  EXPECT_FALSE(ReadPly(path, &error).has_value());
+  error = testing::FailureReason(ReadPly(path));
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("not a triangle"), std::string::npos) << error;
   bytes[bytes.size() - 13] = 3;
   bytes[bytes.size() - 4] = 7;  // last index 7 >= 4 vertices
   { std::ofstream(path, std::ios::binary) << bytes; }
-  EXPECT_FALSE(ReadPly(path, &error).has_value());
+  error = testing::FailureReason(ReadPly(path));
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("out of range"), std::string::npos) << error;
   { std::ofstream(path, std::ios::binary) << "ply\nformat ascii 1.0\nend_header\n"; }
-  EXPECT_FALSE(ReadPly(path, &error).has_value());
-  EXPECT_FALSE(ReadPly(TempPath("missing.ply"), &error).has_value());
+  error = testing::FailureReason(ReadPly(path));
+  EXPECT_FALSE(error.empty());
+  error = testing::FailureReason(ReadPly(TempPath("missing.ply")));
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("missing.ply"), std::string::npos) << error;
 }
 
@@ -84,8 +92,8 @@ TEST(MeshWriterTest, ObjHasOneLinePerElement) {
   for (bool with_normals : {false, true}) {
     const Mesh m = Tetrahedron(with_normals);
     const std::string path = TempPath(with_normals ? "normals.obj" : "plain.obj");
-    std::string error;
-    ASSERT_TRUE(WriteMesh(m, path, &error)) << error;
+    const Status written = WriteMesh(m, path);
+    ASSERT_TRUE(written) << written.error();
     std::ifstream in(path);
     std::map<std::string, int> counts;
     std::string line, first_face;
@@ -107,21 +115,23 @@ TEST(MeshWriterTest, ObjHasOneLinePerElement) {
 }
 
 TEST(MeshWriterTest, FailsCleanly) {
-  std::string error;
-  EXPECT_FALSE(WriteMesh(Tetrahedron(true), TempPath("no/such/dir/x.ply"), &error));
+  std::string error =
+      testing::FailureReason(WriteMesh(Tetrahedron(true), TempPath("no/such/dir/x.ply")));
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("no/such/dir/x.ply"), std::string::npos) << error;
   EXPECT_NE(error.find("No such file"), std::string::npos) << error;
-  error.clear();
-  EXPECT_FALSE(WriteMesh(Tetrahedron(true), TempPath("no/such/dir/x.obj"), &error));
+  error = testing::FailureReason(WriteMesh(Tetrahedron(true), TempPath("no/such/dir/x.obj")));
   EXPECT_FALSE(error.empty());
 
   Mesh bad = Tetrahedron(true);
   bad.normals.pop_back();
-  EXPECT_FALSE(WriteMesh(bad, TempPath("bad_normals.ply"), &error));
+  error = testing::FailureReason(WriteMesh(bad, TempPath("bad_normals.ply")));
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("normals"), std::string::npos) << error;
   bad = Tetrahedron(false);
   bad.triangles[0][1] = 4;
-  EXPECT_FALSE(WriteMesh(bad, TempPath("bad_index.ply"), &error));
+  error = testing::FailureReason(WriteMesh(bad, TempPath("bad_index.ply")));
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("out of range"), std::string::npos) << error;
   EXPECT_FALSE(std::filesystem::exists(TempPath("bad_index.ply")));
 }

@@ -176,20 +176,20 @@ TEST(CaveModel, IsDeterministicAndSeedDependent) {
 TEST(CaveModel, RejectsBadParameters) {
   ModelParams p;
   p.depth = 11;
-  EXPECT_TRUE(CheckModelParams(p).has_value());
+  EXPECT_FALSE(CheckModelParams(p).has_value());
   p = ModelParams{};
   p.bias = 1.0;
-  EXPECT_TRUE(CheckModelParams(p).has_value());
+  EXPECT_FALSE(CheckModelParams(p).has_value());
   p = ModelParams{};
   p.noise.frequency = std::nan("");
-  EXPECT_TRUE(CheckModelParams(p).has_value());
+  EXPECT_FALSE(CheckModelParams(p).has_value());
   p = ModelParams{};
   p.lambda = -0.1;
-  EXPECT_TRUE(CheckModelParams(p).has_value());
+  EXPECT_FALSE(CheckModelParams(p).has_value());
   p = ModelParams{};
   p.noise.octaves = 0;
-  EXPECT_TRUE(CheckModelParams(p).has_value());
-  EXPECT_FALSE(CheckModelParams(ModelParams{}).has_value());
+  EXPECT_FALSE(CheckModelParams(p).has_value());
+  EXPECT_TRUE(CheckModelParams(ModelParams{}).has_value());
 }
 
 }  // namespace

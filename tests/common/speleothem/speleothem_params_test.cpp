@@ -21,12 +21,12 @@ SpeleothemParams Valid() {
 }
 
 TEST(SpeleothemParamsTest, ValidParamsPass) {
-  EXPECT_EQ(CheckSpeleothemParams(Valid()), std::nullopt);
-  EXPECT_EQ(CheckSpeleothemParams(SpeleothemParams{}), std::nullopt);  // no stalactites
+  EXPECT_TRUE(CheckSpeleothemParams(Valid()).has_value());
+  EXPECT_TRUE(CheckSpeleothemParams(SpeleothemParams{}).has_value());  // no stalactites
   SpeleothemParams edges = Valid();
   edges.families = {{0, 1.5, 1.5, 1e3}, {10000, 1e4, 1e4, 1e-9}};
   edges.ratio = 10.0;
-  EXPECT_EQ(CheckSpeleothemParams(edges), std::nullopt);
+  EXPECT_TRUE(CheckSpeleothemParams(edges).has_value());
 }
 
 TEST(SpeleothemParamsTest, RejectsBadValues) {
@@ -54,16 +54,16 @@ TEST(SpeleothemParamsTest, RejectsBadValues) {
   for (size_t i = 0; i < breakers.size(); ++i) {
     SpeleothemParams p = Valid();
     breakers[i](p);
-    const std::optional<std::string> error = CheckSpeleothemParams(p);
-    ASSERT_TRUE(error.has_value()) << "breaker " << i;
-    EXPECT_FALSE(error->empty()) << "breaker " << i;
+    const Status error = CheckSpeleothemParams(p);
+    ASSERT_FALSE(error.has_value()) << "breaker " << i;
+    EXPECT_FALSE(error.error().empty()) << "breaker " << i;
   }
 }
 
 TEST(SpeleothemParamsTest, DefaultsAreValidAtEverySize) {
   for (double size : {1.0, 8.0, 64.0, 100.0, 128.0, 512.0, 4096.0, 1e5}) {
     const SpeleothemParams p = DefaultSpeleothemParams(size, 7);
-    EXPECT_EQ(CheckSpeleothemParams(p), std::nullopt) << size;
+    EXPECT_TRUE(CheckSpeleothemParams(p).has_value()) << size;
     EXPECT_EQ(p.seed, 7u);
     EXPECT_EQ(p.families.size(), 3u);
   }

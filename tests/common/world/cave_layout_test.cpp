@@ -90,7 +90,7 @@ size_t ChamberComponents(const std::vector<WorldPrimitive>& prims) {
 
 TEST(CaveLayoutTest, DefaultLayoutIsValidAndLarge) {
   const LayoutSpec layout = DefaultLayout();
-  ASSERT_FALSE(CheckLayoutSpec(layout));
+  ASSERT_TRUE(CheckLayoutSpec(layout).has_value());
   const std::vector<WorldPrimitive> prims = GenerateLayout(layout, 1);
   const size_t chambers =
       std::count_if(prims.begin(), prims.end(), [](const WorldPrimitive& p) { return p.chamber; });
@@ -136,7 +136,7 @@ TEST(CaveLayoutTest, EverythingInsideTheExtentAndChambersApart) {
                                      l.chambers_per_level = 200;
                                      return l;
                                    }()}) {
-    ASSERT_FALSE(CheckLayoutSpec(layout));
+    ASSERT_TRUE(CheckLayoutSpec(layout).has_value());
     const std::vector<WorldPrimitive> prims = GenerateLayout(layout, 3);
     const glm::dvec3 half = 0.5 * layout.extent;
     std::vector<Aabb> chambers;
@@ -212,7 +212,7 @@ TEST(CaveLayoutTest, CheckRejectsBadLayouts) {
   const auto bad = [](auto edit) {
     LayoutSpec l = DefaultLayout();
     edit(l);
-    return CheckLayoutSpec(l).has_value();
+    return !CheckLayoutSpec(l).has_value();
   };
   EXPECT_TRUE(bad([&](LayoutSpec& l) { l.extent.x = nan; }));
   EXPECT_TRUE(bad([](LayoutSpec& l) { l.extent.z = -5.0; }));

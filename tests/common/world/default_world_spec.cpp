@@ -11,10 +11,10 @@ namespace cave::testing {
 
 const WorldSpec& DefaultWorldSpec() {
   static const WorldSpec spec = [] {
-    std::string error;
-    std::optional<WorldSpec> loaded = LoadWorldSpec("default", &error);
+    Expected<WorldSpec> loaded = LoadWorldSpec("default");
     if (!loaded) {
-      std::fprintf(stderr, "the embedded default world does not load: %s\n", error.c_str());
+      std::fprintf(stderr, "the embedded default world does not load: %s\n",
+                   loaded.error().c_str());
       std::abort();
     }
     return *loaded;

@@ -25,12 +25,13 @@ WorldSpec OneSphere() {
 template <typename Edit>
 std::string Problem(Edit edit, WorldSpec spec = OneSphere()) {
   edit(spec);
-  return CheckWorldSpec(spec).value_or("");
+  const Status problem = CheckWorldSpec(spec);
+  return problem ? "" : problem.error();
 }
 
 TEST(WorldSpecTest, GoodSpecsPass) {
-  EXPECT_FALSE(CheckWorldSpec(OneSphere()));
-  EXPECT_FALSE(CheckWorldSpec(testing::DefaultWorldSpec()));
+  EXPECT_TRUE(CheckWorldSpec(OneSphere()).has_value());
+  EXPECT_TRUE(CheckWorldSpec(testing::DefaultWorldSpec()).has_value());
   WorldSpec all_kinds = OneSphere();
   all_kinds.primitives.push_back(
       {Ellipsoid{glm::dvec3(5.0), glm::dvec3(1.0, 2.0, 3.0)}, 0.0, false, 2});
@@ -39,7 +40,7 @@ TEST(WorldSpecTest, GoodSpecsPass) {
       {Cylinder{glm::dvec3(0.0), glm::dvec3(0.6, 0.0, 0.8), 10.0, 2.0}, 0.3, false, 4});
   all_kinds.primitives.push_back({Capsule{glm::dvec3(0.0), glm::dvec3(0.0), 1.0}, 0.0, false, 5});
   all_kinds.spawn = glm::dvec3(1.0, 2.0, 3.0);
-  EXPECT_FALSE(CheckWorldSpec(all_kinds));
+  EXPECT_TRUE(CheckWorldSpec(all_kinds).has_value());
 }
 
 TEST(WorldSpecTest, RejectsBadNumbers) {
@@ -167,7 +168,7 @@ TEST(WorldSpecTest, ResolveDefaultsOfTheDefaultWorld) {
   EXPECT_FALSE(spec.noise.seed);
   const WorldSpec r = ResolveDefaults(spec);
   EXPECT_EQ(r.noise.seed, std::optional<uint64_t>(spec.seed));
-  EXPECT_FALSE(CheckWorldSpec(r));
+  EXPECT_TRUE(CheckWorldSpec(r).has_value());
 }
 
 }  // namespace

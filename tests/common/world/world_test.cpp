@@ -23,9 +23,8 @@ namespace {
 // The default world, built once for the tests that only read it.
 const World& DefaultWorld() {
   static const World world = [] {
-    std::string error;
-    std::optional<World> w = World::Build(testing::DefaultWorldSpec(), &error);
-    EXPECT_TRUE(w) << error;
+    Expected<World> w = World::Build(testing::DefaultWorldSpec());
+    EXPECT_TRUE(w) << w.error();
     return std::move(*w);
   }();
   return world;
@@ -40,18 +39,17 @@ Aabb BoundsOf(const Shape& shape) {
 TEST(WorldTest, BuildRejectsABadSpec) {
   WorldSpec spec = testing::DefaultWorldSpec();
   spec.voxel_size = -1.0;
-  std::string error;
-  EXPECT_FALSE(World::Build(spec, &error));
-  EXPECT_NE(error.find("voxel_size"), std::string::npos);
+  const Expected<World> world = World::Build(spec);
+  ASSERT_FALSE(world);
+  EXPECT_NE(world.error().find("voxel_size"), std::string::npos);
 }
 
 TEST(WorldTest, DefaultWorldHoldsExplicitThenGeneratedPrimitives) {
   WorldSpec spec = testing::DefaultWorldSpec();
   spec.speleothems.reset();
   spec.primitives.push_back({Box{glm::dvec3(0.0, 200.0, 0.0), glm::dvec3(5.0)}, 0.0, false, 9});
-  std::string error;
-  const std::optional<World> world = World::Build(spec, &error);
-  ASSERT_TRUE(world) << error;
+  const Expected<World> world = World::Build(spec);
+  ASSERT_TRUE(world) << world.error();
   const std::vector<WorldPrimitive> generated = GenerateLayout(spec.layout, spec.seed);
   ASSERT_EQ(world->primitives().size(), 1 + generated.size());
   EXPECT_EQ(testing::PrimitiveBits(world->primitives()[0]),
@@ -136,9 +134,8 @@ TEST(WorldTest, SpeleothemWallFollowsTheChamberCore) {
   SpeleothemParams params;
   params.families = {{400, 1.5, 3.0, 1.0}};
   spec.speleothems = params;
-  std::string error;
-  const std::optional<World> world = World::Build(spec, &error);
-  ASSERT_TRUE(world) << error;
+  const Expected<World> world = World::Build(spec);
+  ASSERT_TRUE(world) << world.error();
   const SpeleothemField* field = world->Speleothems(0);
   ASSERT_NE(field, nullptr);
   const double t = 0.5 + 0.5 * WallLevel(0.3);
@@ -159,9 +156,8 @@ TEST(WorldTest, SpeleothemWallFollowsTheChamberCore) {
 }
 
 TEST(WorldTest, SpeleothemFieldsAreBuiltOnFirstUseAndKept) {
-  std::string error;
-  std::optional<World> world = World::Build(testing::DefaultWorldSpec(), &error);
-  ASSERT_TRUE(world) << error;
+  Expected<World> world = World::Build(testing::DefaultWorldSpec());
+  ASSERT_TRUE(world) << world.error();
   EXPECT_EQ(world->SpeleothemFieldsBuilt(), 0u);
   uint32_t chamber = 0, passage = 0;
   while (!world->primitives()[chamber].chamber) ++chamber;
@@ -207,11 +203,10 @@ TEST(WorldTest, BuildResolvesTheSpec) {
   seeded.primitives[0].seed = HashCombine(21, 0);
   WorldSpec other = spec;
   other.primitives[0].seed = HashCombine(21, 1);
-  std::string error;
-  const std::optional<World> world = World::Build(spec, &error);
-  const std::optional<World> seeded_world = World::Build(seeded, &error);
-  const std::optional<World> other_world = World::Build(other, &error);
-  ASSERT_TRUE(world && seeded_world && other_world) << error;
+  const Expected<World> world = World::Build(spec);
+  const Expected<World> seeded_world = World::Build(seeded);
+  const Expected<World> other_world = World::Build(other);
+  ASSERT_TRUE(world && seeded_world && other_world);
   EXPECT_EQ(testing::SpecBits(world->spec()), testing::SpecBits(ResolveDefaults(spec)));
   EXPECT_EQ(world->primitives()[0].seed, std::optional<uint64_t>(HashCombine(21, 0)));
   ASSERT_NE(world->Speleothems(0), nullptr);
@@ -220,10 +215,9 @@ TEST(WorldTest, BuildResolvesTheSpec) {
 }
 
 TEST(WorldTest, ManyThreadsAskingAtOnceBuildEachFieldOnce) {
-  std::string error;
-  const std::optional<World> sequential = World::Build(testing::DefaultWorldSpec(), &error);
-  const std::optional<World> world = World::Build(testing::DefaultWorldSpec(), &error);
-  ASSERT_TRUE(sequential && world) << error;
+  const Expected<World> sequential = World::Build(testing::DefaultWorldSpec());
+  const Expected<World> world = World::Build(testing::DefaultWorldSpec());
+  ASSERT_TRUE(sequential && world);
   const uint32_t n = static_cast<uint32_t>(world->primitives().size());
   // Half the threads walk the primitives up, half down, all released at once: every
   // field is asked for by several threads at about the same time.
@@ -258,10 +252,9 @@ TEST(WorldTest, ManyThreadsAskingAtOnceBuildEachFieldOnce) {
 TEST(WorldTest, ChunksFromManyThreadsOnAFreshWorldEqualSequentialOnes) {
   // The 3 x 2 x 3 chunks around the spawn of the default world: all of them need the
   // spawn chamber's field, which none has built yet when the threads start.
-  std::string error;
-  const std::optional<World> fresh = World::Build(testing::DefaultWorldSpec(), &error);
-  const std::optional<World> reference = World::Build(testing::DefaultWorldSpec(), &error);
-  ASSERT_TRUE(fresh && reference) << error;
+  const Expected<World> fresh = World::Build(testing::DefaultWorldSpec());
+  const Expected<World> reference = World::Build(testing::DefaultWorldSpec());
+  ASSERT_TRUE(fresh && reference);
   const int s = fresh->spec().chunk_size;
   const ChunkKey c =
       ChunkOfVoxel(glm::ivec3(glm::floor(fresh->spawn() / fresh->spec().voxel_size)), s);
