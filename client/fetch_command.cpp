@@ -106,11 +106,10 @@ class Fetch {
   // Hello and WorldInfo. False (with the reason recorded) if the server refuses or
   // speaks another protocol version.
   bool Handshake() {
-    std::string error;
-    std::optional<p::WorldInfo> info =
-        cave::Handshake(client_, "cave-client fetch", timeout_, &error, encoding_);
+    Expected<p::WorldInfo> info =
+        cave::Handshake(client_, "cave-client fetch", timeout_, encoding_);
     if (!info) {
-      Fail(error);
+      Fail(info.error());
       return false;
     }
     info_ = *info;
@@ -122,10 +121,9 @@ class Fetch {
   bool Stream(const p::RegionRequest& request, RegionReceiver* receiver) {
     receiver_ = receiver;
     expected_ = receiver->keys().size();
-    std::string error;
     start_ = Clock::now();
-    if (!client_->Send(request, timeout_, &error)) {
-      Fail(error);
+    if (Status sent = client_->Send(request, timeout_); !sent) {
+      Fail(sent.error());
       return false;
     }
     last_send_ = last_message_ = last_progress_ = Clock::now();
@@ -145,8 +143,8 @@ class Fetch {
           return false;
         }
         if (ping_every.count() > 0 && now - last_send_ >= ping_every) {
-          if (!client_->Send(p::Ping{++nonce}, timeout_, &error)) {
-            Fail(error);
+          if (Status sent = client_->Send(p::Ping{++nonce}, timeout_); !sent) {
+            Fail(sent.error());
             return false;
           }
           last_send_ = now;
@@ -313,8 +311,8 @@ int RunFetchCommand(int argc, char** argv, int first) {
   args.AddValue("encoding", "mesh encoding to ask for: meshopt (default) or raw");
   args.AddSwitch("quiet", "print nothing but errors");
   args.AddSwitch("help", "show this help");
-  if (!args.Parse(static_cast<int>(rest.size()), rest.data(), 1, &error)) {
-    return Usage(error + " (see --help)");
+  if (const Status parsed = args.Parse(static_cast<int>(rest.size()), rest.data(), 1); !parsed) {
+    return Usage(parsed.error() + " (see --help)");
   }
   if (args.Has("help")) {
     std::printf(
@@ -331,23 +329,22 @@ int RunFetchCommand(int argc, char** argv, int first) {
   }
   const auto server = args.Value("server");
   if (!server) return Usage("--server HOST:PORT is required");
-  std::string host;
-  uint16_t port = 0;
-  if (!ParseHostPort(*server, &host, &port, &error)) return Usage(error);
-  double timeout_s = 30;
-  if (!args.GetDouble("timeout", 30, &timeout_s, &error)) return Usage(error);
+  const Expected<HostPort> address = ParseHostPort(*server);
+  if (!address) return Usage(address.error());
+  const Expected<double> timeout_flag = args.GetDouble("timeout", 30);
+  if (!timeout_flag) return Usage(timeout_flag.error());
+  const double timeout_s = *timeout_flag;
   if (!(timeout_s > 0 && timeout_s <= 86400)) return Usage("--timeout must be in (0, 86400]");
   const milliseconds timeout{static_cast<int64_t>(std::ceil(timeout_s * 1000))};
   const bool quiet = args.Has("quiet");
-  MeshEncoding encoding = MeshEncoding::kMeshopt;
-  if (!args.GetEncoding("encoding", MeshEncoding::kMeshopt, &encoding, &error)) {
-    return Usage(error);
-  }
+  const Expected<MeshEncoding> encoding_flag = args.GetEncoding("encoding", MeshEncoding::kMeshopt);
+  if (!encoding_flag) return Usage(encoding_flag.error());
+  const MeshEncoding encoding = *encoding_flag;
 
   const auto start = Clock::now();
   StreamClient client;
-  if (!client.Connect(host, port, timeout, &error)) {
-    std::fprintf(stderr, "cave-client fetch: %s\n", error.c_str());
+  if (const Status connected = client.Connect(address->host, address->port, timeout); !connected) {
+    std::fprintf(stderr, "cave-client fetch: %s\n", connected.error().c_str());
     return 1;
   }
   Fetch fetch(&client, quiet, timeout);
@@ -382,10 +379,9 @@ int RunFetchCommand(int argc, char** argv, int first) {
   // The chunk set by the server's own rule, bounded before anything is listed (a
   // mistyped radius must not exhaust memory); the server's limit, in WorldInfo, is
   // usually lower and it says so.
-  std::optional<RegionReceiver> receiver =
-      RegionReceiver::Create(request, info, kMaxChunks, &error);
+  Expected<RegionReceiver> receiver = RegionReceiver::Create(request, info, kMaxChunks);
   if (!receiver) {
-    std::fprintf(stderr, "cave-client fetch: %s\n", error.c_str());
+    std::fprintf(stderr, "cave-client fetch: %s\n", receiver.error().c_str());
     return 1;
   }
   std::vector<ChunkKey> keys = receiver->keys();
@@ -434,15 +430,17 @@ int RunFetchCommand(int argc, char** argv, int first) {
   int status = ok ? 0 : 1;
   // A mesh and picture only of a complete region: a partial one would pass for a result.
   if (auto out = args.Value("out"); out && streamed) {
-    if (!WriteMesh(welded.mesh, *out, &error)) {
-      std::fprintf(stderr, "cave-client fetch: %s\n", error.c_str());
+    if (const Status written = WriteMesh(welded.mesh, *out); !written) {
+      std::fprintf(stderr, "cave-client fetch: %s\n", written.error().c_str());
       status = 1;
     }
   }
   if (auto png = args.Value("png"); png && streamed) {
     const glm::dvec3 inside = request.focus.value_or(0.5 * (lo + hi));
-    if (!WritePng(RenderMesh(welded.mesh, RegionViewOptions(welded.mesh, inside)), *png, &error)) {
-      std::fprintf(stderr, "cave-client fetch: %s\n", error.c_str());
+    if (const Status written =
+            WritePng(RenderMesh(welded.mesh, RegionViewOptions(welded.mesh, inside)), *png);
+        !written) {
+      std::fprintf(stderr, "cave-client fetch: %s\n", written.error().c_str());
       status = 1;
     }
   }

@@ -65,10 +65,9 @@ int RunGenerateCommand(int argc, char** argv, int first) {
   args.AddValue("png", "render the welded region to a PNG file");
   args.AddSwitch("quiet", "print nothing but errors");
   args.AddSwitch("help", "show this help");
-  std::string error;
   rest.insert(rest.begin(), argv[0]);
-  if (!args.Parse(static_cast<int>(rest.size()), rest.data(), 1, &error)) {
-    return Fail(error + " (see --help)");
+  if (const Status parsed = args.Parse(static_cast<int>(rest.size()), rest.data(), 1); !parsed) {
+    return Fail(parsed.error() + " (see --help)");
   }
   if (args.Has("help")) {
     std::printf(
@@ -78,17 +77,18 @@ int RunGenerateCommand(int argc, char** argv, int first) {
     return 0;
   }
   if (!have_box) return Fail("--box X0 Y0 Z0 X1 Y1 Z1 is required");
-  const auto spec = LoadWorldSpec(args.Value("world").value_or("default"), &error);
-  if (!spec) return Fail(error);
+  const auto spec = LoadWorldSpec(args.Value("world").value_or("default"));
+  if (!spec) return Fail(spec.error());
   const auto startup = std::chrono::steady_clock::now();
-  auto world = World::Build(*spec, &error);
-  if (!world) return Fail(error);
+  auto world = World::Build(*spec);
+  if (!world) return Fail(world.error());
   const WorldField field(*world);
   const double startup_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - startup).count();
-  int threads = 0;
   const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  if (!args.GetInt("threads", hw, &threads, &error)) return Fail(error);
+  const Expected<int> threads_flag = args.GetInt("threads", hw);
+  if (!threads_flag) return Fail(threads_flag.error());
+  const int threads = *threads_flag;
   if (threads < 1 || threads > 256) return Fail("--threads must be between 1 and 256");
   const bool quiet = args.Has("quiet");
 
@@ -185,16 +185,18 @@ int RunGenerateCommand(int argc, char** argv, int first) {
   }
   int status = report.seamless() ? 0 : 1;
   if (auto out = args.Value("out")) {
-    if (!WriteMesh(welded.mesh, *out, &error)) {
-      std::fprintf(stderr, "cave-client generate: %s\n", error.c_str());
+    if (const Status written = WriteMesh(welded.mesh, *out); !written) {
+      std::fprintf(stderr, "cave-client generate: %s\n", written.error().c_str());
       status = 1;
     }
   }
   if (auto png = args.Value("png")) {
     const glm::dvec3 centre(0.5 * (box[0] + box[3]), 0.5 * (box[1] + box[4]),
                             0.5 * (box[2] + box[5]));
-    if (!WritePng(RenderMesh(welded.mesh, RegionViewOptions(welded.mesh, centre)), *png, &error)) {
-      std::fprintf(stderr, "cave-client generate: %s\n", error.c_str());
+    if (const Status written =
+            WritePng(RenderMesh(welded.mesh, RegionViewOptions(welded.mesh, centre)), *png);
+        !written) {
+      std::fprintf(stderr, "cave-client generate: %s\n", written.error().c_str());
       status = 1;
     }
   }
