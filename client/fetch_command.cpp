@@ -67,9 +67,9 @@ Expected<std::optional<FetchOptions>> ParseOptions(int argc, char** argv, int fi
   args.AddValue("encoding", "mesh encoding to ask for: meshopt (default) or raw");
   args.AddSwitch("quiet", "print nothing but errors");
   args.AddSwitch("help", "show this help");
-  std::string error;
-  if (!args.Parse(static_cast<int>(split->rest.size()), split->rest.data(), 1, &error)) {
-    return Unexpected(error + " (see --help)");
+  if (Status parsed = args.Parse(static_cast<int>(split->rest.size()), split->rest.data(), 1);
+      !parsed) {
+    return Unexpected(parsed.error() + " (see --help)");
   }
   if (args.Has("help")) {
     std::printf(
@@ -86,15 +86,19 @@ Expected<std::optional<FetchOptions>> ParseOptions(int argc, char** argv, int fi
   const auto server = args.Value("server");
   if (!server) return Unexpected("--server HOST:PORT is required");
   o.server = *server;
-  if (!ParseHostPort(*server, &o.host, &o.port, &error)) return Unexpected(error);
-  double timeout_s = 30;
-  if (!args.GetDouble("timeout", 30, &timeout_s, &error)) return Unexpected(error);
+  const Expected<HostPort> address = ParseHostPort(*server);
+  if (!address) return Unexpected(address.error());
+  o.host = address->host;
+  o.port = address->port;
+  const Expected<double> timeout = args.GetDouble("timeout", 30);
+  if (!timeout) return Unexpected(timeout.error());
+  const double timeout_s = *timeout;
   if (!(timeout_s > 0 && timeout_s <= 86400)) return Unexpected("--timeout must be in (0, 86400]");
   o.timeout = milliseconds{static_cast<int64_t>(std::ceil(timeout_s * 1000))};
   o.quiet = args.Has("quiet");
-  if (!args.GetEncoding("encoding", MeshEncoding::kMeshopt, &o.encoding, &error)) {
-    return Unexpected(error);
-  }
+  const Expected<MeshEncoding> encoding = args.GetEncoding("encoding", MeshEncoding::kMeshopt);
+  if (!encoding) return Unexpected(encoding.error());
+  o.encoding = *encoding;
   o.outputs = OutputPathsOf(args);
   return std::optional<FetchOptions>(std::move(o));
 }
@@ -137,8 +141,9 @@ int RunFetchCommand(int argc, char** argv, int first) {
 
   const auto start = Clock::now();
   StreamClient client;
-  std::string error;
-  if (!client.Connect(o.host, o.port, o.timeout, &error)) return Failure(error);
+  if (Status connected = client.Connect(o.host, o.port, o.timeout); !connected) {
+    return Failure(connected.error());
+  }
   FetchStream fetch(&client, o.quiet, o.timeout, o.encoding);
   if (!fetch.Handshake()) return 1;
   const p::WorldInfo& info = fetch.info();
@@ -152,9 +157,8 @@ int RunFetchCommand(int argc, char** argv, int first) {
   // The chunk set by the server's own rule, bounded before anything is listed (a
   // mistyped radius must not exhaust memory); the server's limit, in WorldInfo, is
   // usually lower and it says so.
-  std::optional<RegionReceiver> receiver =
-      RegionReceiver::Create(o.request, info, kMaxChunks, &error);
-  if (!receiver) return Failure(error);
+  Expected<RegionReceiver> receiver = RegionReceiver::Create(o.request, info, kMaxChunks);
+  if (!receiver) return Failure(receiver.error());
   std::vector<ChunkKey> keys = receiver->keys();
   std::sort(keys.begin(), keys.end());
   const bool streamed = fetch.Stream(o.request, &*receiver);

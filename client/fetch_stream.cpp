@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <optional>
 #include <variant>
 
 #include "client/net/handshake.h"
@@ -38,11 +37,9 @@ void FetchStream::Fail(const std::string& error) {
 }
 
 bool FetchStream::Handshake() {
-  std::string error;
-  std::optional<p::WorldInfo> info =
-      cave::Handshake(client_, "cave-client fetch", timeout_, &error, encoding_);
+  Expected<p::WorldInfo> info = cave::Handshake(client_, "cave-client fetch", timeout_, encoding_);
   if (!info) {
-    Fail(error);
+    Fail(info.error());
     return false;
   }
   info_ = *info;
@@ -52,10 +49,9 @@ bool FetchStream::Handshake() {
 bool FetchStream::Stream(const p::RegionRequest& request, RegionReceiver* receiver) {
   receiver_ = receiver;
   expected_ = receiver->keys().size();
-  std::string error;
   start_ = Clock::now();
-  if (!client_->Send(request, timeout_, &error)) {
-    Fail(error);
+  if (cave::Status sent = client_->Send(request, timeout_); !sent) {
+    Fail(sent.error());
     return false;
   }
   last_send_ = last_message_ = last_progress_ = Clock::now();
@@ -75,8 +71,8 @@ bool FetchStream::Stream(const p::RegionRequest& request, RegionReceiver* receiv
         return false;
       }
       if (ping_every.count() > 0 && now - last_send_ >= ping_every) {
-        if (!client_->Send(p::Ping{++nonce}, timeout_, &error)) {
-          Fail(error);
+        if (cave::Status sent = client_->Send(p::Ping{++nonce}, timeout_); !sent) {
+          Fail(sent.error());
           return false;
         }
         last_send_ = now;

@@ -55,9 +55,9 @@ Expected<std::optional<GenerateOptions>> ParseOptions(int argc, char** argv, int
   AddOutputFlags(&args, "write statistics as JSON");
   args.AddSwitch("quiet", "print nothing but errors");
   args.AddSwitch("help", "show this help");
-  std::string error;
-  if (!args.Parse(static_cast<int>(split->rest.size()), split->rest.data(), 1, &error)) {
-    return Unexpected(error + " (see --help)");
+  if (Status parsed = args.Parse(static_cast<int>(split->rest.size()), split->rest.data(), 1);
+      !parsed) {
+    return Unexpected(parsed.error() + " (see --help)");
   }
   if (args.Has("help")) {
     std::printf(
@@ -72,7 +72,9 @@ Expected<std::optional<GenerateOptions>> ParseOptions(int argc, char** argv, int
   o.request = RequestOf(*split->region, 1);
   o.world = args.Value("world").value_or("default");
   const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  if (!args.GetInt("threads", hw, &o.threads, &error)) return Unexpected(error);
+  const Expected<int> threads = args.GetInt("threads", hw);
+  if (!threads) return Unexpected(threads.error());
+  o.threads = *threads;
   if (o.threads < 1 || o.threads > 256) return Unexpected("--threads must be between 1 and 256");
   o.quiet = args.Has("quiet");
   o.outputs = OutputPathsOf(args);
@@ -112,12 +114,11 @@ int RunGenerateCommand(int argc, char** argv, int first) {
   if (!*parsed) return 0;  // --help
   const GenerateOptions& o = **parsed;
 
-  std::string error;
-  const auto spec = LoadWorldSpec(o.world, &error);
-  if (!spec) return Usage(error);
+  const Expected<WorldSpec> spec = LoadWorldSpec(o.world);
+  if (!spec) return Usage(spec.error());
   const auto startup = std::chrono::steady_clock::now();
-  auto world = World::Build(*spec, &error);
-  if (!world) return Usage(error);
+  const Expected<World> world = World::Build(*spec);
+  if (!world) return Usage(world.error());
   const WorldField field(*world);
   const double startup_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - startup).count();

@@ -82,8 +82,9 @@ Expected<std::optional<LoadOptions>> ParseOptions(int argc, char** argv, int fir
   args.AddValue("json", "write the report as JSON");
   args.AddValue("plot", "draw region latency over time to a PNG file");
   args.AddSwitch("help", "show this help");
-  std::string error;
-  if (!args.Parse(argc, argv, first, &error)) return Unexpected(error + " (see --help)");
+  if (Status parsed = args.Parse(argc, argv, first); !parsed) {
+    return Unexpected(parsed.error() + " (see --help)");
+  }
   if (args.Has("help")) {
     std::printf("usage: cave-client load --server HOST:PORT --clients N --duration S [FLAGS]\n%s",
                 args.Help().c_str());
@@ -97,13 +98,17 @@ Expected<std::optional<LoadOptions>> ParseOptions(int argc, char** argv, int fir
     return Unexpected("--clients N and --duration S are required");
   }
   LoadClientOptions& base = o.base;
-  if (!ParseHostPort(*server, &base.host, &base.port, &error)) return Unexpected(error);
-  if (!args.GetInt("clients", 0, &o.clients, &error) ||
-      !args.GetDouble("duration", 0, &o.duration, &error) ||
-      !args.GetUint64("seed", 1, &o.seed, &error) ||
-      !args.GetDouble("radius", 24, &base.radius, &error) ||
-      !args.GetEncoding("encoding", MeshEncoding::kMeshopt, &base.encoding, &error)) {
-    return Unexpected(error);
+  const Expected<HostPort> address = ParseHostPort(*server);
+  if (!address) return Unexpected(address.error());
+  base.host = address->host;
+  base.port = address->port;
+  for (const Status& read :
+       {Assign(args.GetInt("clients", 0), &o.clients),
+        Assign(args.GetDouble("duration", 0), &o.duration),
+        Assign(args.GetUint64("seed", 1), &o.seed),
+        Assign(args.GetDouble("radius", 24), &base.radius),
+        Assign(args.GetEncoding("encoding", MeshEncoding::kMeshopt), &base.encoding)}) {
+    if (!read) return Unexpected(read.error());
   }
   if (o.clients < 1 || o.clients > kMaxLoadClients) {
     return Unexpected("--clients must be in 1..1024");
@@ -307,10 +312,10 @@ int RunLoadCommand(int argc, char** argv, int first) {
   if (o.plot) {
     const std::string title =
         std::to_string(o.clients) + " clients, " + MovePatternName(o.base.pattern);
-    std::string error;
-    if (!WritePng(PlotLatency(report.region, report.region_ms.p, seconds, title), *o.plot,
-                  &error)) {
-      std::fprintf(stderr, "cave-client load: %s\n", error.c_str());
+    if (Status written =
+            WritePng(PlotLatency(report.region, report.region_ms.p, seconds, title), *o.plot);
+        !written) {
+      std::fprintf(stderr, "cave-client load: %s\n", written.error().c_str());
       status = 1;
     }
   }

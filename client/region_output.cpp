@@ -71,12 +71,14 @@ void AddRegionStats(const AssembledRegion& region, nlohmann::ordered_json* stats
 
 Status WriteRegionFiles(const AssembledRegion& region, const RegionOutputPaths& paths,
                         const glm::dvec3& inside) {
-  std::string failures, error;
+  std::string failures;
   const Mesh& mesh = region.welded.mesh;
-  if (paths.mesh && !WriteMesh(mesh, *paths.mesh, &error)) failures += error + "\n";
-  if (paths.png &&
-      !WritePng(RenderMesh(mesh, RegionViewOptions(mesh, inside)), *paths.png, &error)) {
-    failures += error + "\n";
+  if (paths.mesh) {
+    if (Status written = WriteMesh(mesh, *paths.mesh); !written) failures += written.error() + "\n";
+  }
+  if (paths.png) {
+    const Status written = WritePng(RenderMesh(mesh, RegionViewOptions(mesh, inside)), *paths.png);
+    if (!written) failures += written.error() + "\n";
   }
   if (failures.empty()) return OkStatus();
   failures.pop_back();

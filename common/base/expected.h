@@ -106,4 +106,14 @@ Unexpected Prefixed(std::string_view context, const Expected<T>& failure) {
   return Unexpected(std::string(context) + ": " + failure.error());
 }
 
+// Stores the value of `source` in *out and succeeds, or fails with its reason (leaving
+// *out alone): for reading several fallible values into a struct and stopping at the
+// first failure.
+template <class T>
+Status Assign(Expected<T> source, T* out) {
+  if (!source) return Unexpected(source.error());
+  *out = *std::move(source);
+  return OkStatus();
+}
+
 }  // namespace cave

@@ -8,7 +8,8 @@
 // While it runs every frame the server sends must parse and belong to this connection.
 // Afterwards the server process must be left clean: no socket in CLOSE-WAIT, open
 // descriptors back to the baseline, CPU idle within one idle timeout, RSS within the
-// cache budget plus a per-connection bound, and a normal fetch still valid.
+// budgets of the chunk and brick caches plus a per-connection bound, and a normal fetch
+// still valid.
 //
 // CAVE_CHAOS_SEED replays a run; CAVE_CHAOS_SECONDS changes its length.
 #include <atomic>
@@ -23,6 +24,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/world/world_field.h"
 #include "tests/lifecycle/lifecycle_fixture.h"
 #include "tests/lifecycle/process_probe.h"
 
@@ -327,7 +329,11 @@ TEST(ChaosTest, TheServerIsLeftCleanAfterRandomClientBehaviour) {
   const double cpu = CpuOver(pid, milliseconds(2000));
   EXPECT_LT(cpu, 0.1) << "CPU seconds in 2 s after settling";
   const uint64_t rss_after = RssBytes(pid);
-  const uint64_t rss_bound = rss_before + (kCacheMb << 20) + kConnections * kPerConnectionBytes;
+  // The caches that fill as the regions are generated count at their budgets: the chunk
+  // cache (--cache-mb) and the shared brick cache of raw classification (its default
+  // budget; before the first request it holds nothing).
+  const uint64_t rss_bound = rss_before + (kCacheMb << 20) + WorldField::kDefaultBrickCacheBytes +
+                             kConnections * kPerConnectionBytes;
 #if defined(__SANITIZE_ADDRESS__)
   // ASan's quarantine and shadow memory make RSS meaningless as a bound.
   (void)rss_bound;

@@ -63,5 +63,15 @@ TEST(ExpectedTest, StatusAndPrefix) {
   EXPECT_EQ(outer_int.error(), "halving: 3 is odd");
 }
 
+TEST(ExpectedTest, AssignStoresTheValueOrKeepsTheTarget) {
+  int target = -1;
+  ASSERT_TRUE(Assign(Half(10), &target));
+  EXPECT_EQ(target, 5);
+  const Status failed = Assign(Half(9), &target);
+  ASSERT_FALSE(failed);
+  EXPECT_EQ(failed.error(), "9 is odd");
+  EXPECT_EQ(target, 5);
+}
+
 }  // namespace
 }  // namespace cave
