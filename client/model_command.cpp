@@ -72,27 +72,16 @@ Status ParseParams(const CliArgs& args, ModelParams* p) {
       return Unexpected("--normals must be inverse-area or area, got '" + *w + "'");
     }
   }
-  const Expected<int> depth = args.GetInt("depth", p->depth);
-  if (!depth) return Unexpected(depth.error());
-  p->depth = *depth;
-  const Expected<double> frequency = args.GetDouble("frequency", p->noise.frequency);
-  if (!frequency) return Unexpected(frequency.error());
-  p->noise.frequency = *frequency;
-  const Expected<int> octaves = args.GetInt("octaves", p->noise.octaves);
-  if (!octaves) return Unexpected(octaves.error());
-  p->noise.octaves = *octaves;
-  const Expected<double> bias = args.GetDouble("bias", p->bias);
-  if (!bias) return Unexpected(bias.error());
-  p->bias = *bias;
-  const Expected<uint64_t> seed = args.GetUint64("seed", p->noise.seed);
-  if (!seed) return Unexpected(seed.error());
-  p->noise.seed = *seed;
-  const Expected<int> smooth_iterations = args.GetInt("smooth-iterations", p->smooth_iterations);
-  if (!smooth_iterations) return Unexpected(smooth_iterations.error());
-  p->smooth_iterations = *smooth_iterations;
-  const Expected<double> lambda = args.GetDouble("lambda", p->lambda);
-  if (!lambda) return Unexpected(lambda.error());
-  p->lambda = *lambda;
+  for (const Status& read :
+       {Assign(args.GetInt("depth", p->depth), &p->depth),
+        Assign(args.GetDouble("frequency", p->noise.frequency), &p->noise.frequency),
+        Assign(args.GetInt("octaves", p->noise.octaves), &p->noise.octaves),
+        Assign(args.GetDouble("bias", p->bias), &p->bias),
+        Assign(args.GetUint64("seed", p->noise.seed), &p->noise.seed),
+        Assign(args.GetInt("smooth-iterations", p->smooth_iterations), &p->smooth_iterations),
+        Assign(args.GetDouble("lambda", p->lambda), &p->lambda)}) {
+    if (!read) return Unexpected(read.error());
+  }
   p->patch = !args.Has("no-patch");
 
   if (auto v = args.Value("view"); v && *v != "cutaway" && *v != "inside") {

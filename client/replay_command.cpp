@@ -143,18 +143,15 @@ int RunRecordCommand(int argc, char** argv, int first) {
   const auto server = args.Value("server");
   const auto path = args.Value("manifest");
   if (!server || !path) return Usage(cmd, "--server HOST:PORT and --manifest FILE are required");
-  const Expected<uint64_t> seed_flag = args.GetUint64("seed", 1);
-  if (!seed_flag) return Usage(cmd, seed_flag.error());
-  const uint64_t seed = *seed_flag;
-  const Expected<int> clients_flag = args.GetInt("clients", 1);
-  if (!clients_flag) return Usage(cmd, clients_flag.error());
-  const int clients = *clients_flag;
-  const Expected<int> requests_flag = args.GetInt("requests", 10);
-  if (!requests_flag) return Usage(cmd, requests_flag.error());
-  const int requests = *requests_flag;
-  const Expected<double> radius_flag = args.GetDouble("radius", 24);
-  if (!radius_flag) return Usage(cmd, radius_flag.error());
-  const double radius = *radius_flag;
+  uint64_t seed = 1;
+  int clients = 1, requests = 10;
+  double radius = 24;
+  for (const Status& read : {Assign(args.GetUint64("seed", seed), &seed),
+                             Assign(args.GetInt("clients", clients), &clients),
+                             Assign(args.GetInt("requests", requests), &requests),
+                             Assign(args.GetDouble("radius", radius), &radius)}) {
+    if (!read) return Usage(cmd, read.error());
+  }
   if (clients != 1) return Usage(cmd, "only --clients 1 is supported (one ordered sequence)");
   if (requests < 1 || static_cast<size_t>(requests) > kMaxRecordRequests) {
     return Usage(cmd, "--requests must be in 1..10000");
