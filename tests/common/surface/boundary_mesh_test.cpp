@@ -51,6 +51,18 @@ VoxelGrid RandomCave(Prng& rng, int n, int stone_percent) {
   return raw;
 }
 
+// Room A [1,3)^3 and the air cell (3,3,2), which touches A's (2,2,2) along the z edge
+// x = y = 3, joined by a 6-connected corridor from A round to (3,3,2) (so that it is no air
+// pocket): air cells meeting along an edge inside the rock.
+VoxelGrid EdgeContactWithCorridor() {
+  VoxelGrid raw(8, 8, 8, true);
+  raw.FillCube(1, 1, 1, 2, false);
+  raw.Set(3, 3, 2, false);
+  for (const glm::ivec3 v : {glm::ivec3{3, 1, 1}, {4, 1, 1}, {4, 2, 1}, {4, 3, 1}, {3, 3, 1}})
+    raw.Set(v.x, v.y, v.z, false);
+  return raw;
+}
+
 TEST(BoundaryMesh, FaceAreaEqualsUnitBoundaryFacesAndLiesOnTheBoundary) {
   Prng rng(5);
   for (int trial = 0; trial < 30; ++trial) {
@@ -127,12 +139,7 @@ TEST(BoundaryMesh, AlternatingEdgesAreSplitPerAirSide) {
   // air sides gets its own midpoint vertex (copy 16 + c, c naming the air voxel) there
   // and nowhere else, and the mesh stays a closed manifold. A ring read from the wrong
   // voxels misses them or finds others.
-  VoxelGrid raw(8, 8, 8, true);
-  raw.FillCube(1, 1, 1, 2, false);  // room A [1,3)^3
-  raw.Set(3, 3, 2, false);          // touches A's (2,2,2) along the z edge x=3, y=3
-  for (const glm::ivec3 v : {glm::ivec3{3, 1, 1}, {4, 1, 1}, {4, 2, 1}, {4, 3, 1}, {3, 3, 1}})
-    raw.Set(v.x, v.y, v.z, false);
-  const auto r = SurfaceOf(raw, {1, 1, 1});
+  const auto r = SurfaceOf(EdgeContactWithCorridor(), {1, 1, 1});
   ASSERT_TRUE(r.seeded);
   EXPECT_EQ(r.stats.alternating_edge_splits, 8u);  // each edge once per face on it (4)
   std::vector<uint8_t> copies;
@@ -187,13 +194,7 @@ TEST(BoundaryMesh, EdgeAndCornerContactsAreSplitIntoManifolds) {
   }
   {
     // Air cells meeting along an edge inside the rock, joined through a corridor.
-    VoxelGrid raw(8, 8, 8, true);
-    raw.FillCube(1, 1, 1, 2, false);  // room A [1,3)^3
-    raw.Set(3, 3, 2, false);          // touches A's (2,2,2) along the z edge x=3, y=3
-    // A 6-connected corridor from A round to (3,3,2), so that it is no air pocket.
-    for (const glm::ivec3 v : {glm::ivec3{3, 1, 1}, {4, 1, 1}, {4, 2, 1}, {4, 3, 1}, {3, 3, 1}})
-      raw.Set(v.x, v.y, v.z, false);
-    const auto r = SurfaceOf(raw, {1, 1, 1});
+    const auto r = SurfaceOf(EdgeContactWithCorridor(), {1, 1, 1});
     const MeshReport report = ValidateMesh(r.mesh.ToMesh());
     EXPECT_TRUE(report.closed_manifold())
         << "air edge contact: non-manifold edges " << report.nonmanifold_edges;
