@@ -14,6 +14,10 @@ option(CAVE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(CAVE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(CAVE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(CAVE_BUILD_FUZZ "Build the libFuzzer targets (clang; see the fuzz preset)" OFF)
+# Compiles the noise kernel for the baseline SIMD target only. Highway's per-target
+# copies at -O1 with sanitizers take clang about 3 minutes, which the fuzz targets
+# (protocol and decoders) do not need; generation stays bit-identical on every target.
+option(CAVE_NOISE_STATIC_ONLY "Compile the SIMD noise kernel for the static target only" OFF)
 
 add_compile_options(-Wall -Wextra -Wshadow -ffp-contract=off -fno-fast-math)
 if(CAVE_WERROR)

@@ -95,5 +95,9 @@ target_compile_definitions(cave_lifecycle_tests PRIVATE
 add_dependencies(cave_lifecycle_tests cave-server cave-client)
 gtest_discover_tests(cave_lifecycle_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration)
 
-# docker/'s manifests, compose file, Prometheus and Grafana configuration.
-add_subdirectory(docker)
+# docker/'s manifests, compose file, Prometheus and Grafana configuration: checks of
+# configuration text against the release binaries, which a sanitizer build adds
+# nothing to (and its yaml/json-heavy test costs a minute to compile under ASan).
+if(NOT CAVE_SANITIZE)
+  add_subdirectory(docker)
+endif()
