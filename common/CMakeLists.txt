@@ -42,6 +42,9 @@ cave_common_library(noise
 
 # The SIMD noise kernel (noise_batch.cpp, dynamic dispatch) is the one user of Highway.
 target_link_libraries(cave_noise PRIVATE hwy::hwy)
+if(CAVE_NOISE_STATIC_ONLY)
+  target_compile_definitions(cave_noise PRIVATE HWY_COMPILE_ONLY_STATIC=1)
+endif()
 
 cave_common_library(mesh
   mesh/mesh_validation.cpp
@@ -87,6 +90,7 @@ cave_common_library(chunk
   chunk/chunk_mesh.cpp
   chunk/chunk_pipeline.cpp
   chunk/chunk_weld.cpp
+  chunk/coarse_band.cpp
   chunk/component_cleanup.cpp
   chunk/region.cpp)
 target_include_directories(cave_chunk PRIVATE ${XXHASH_INCLUDE_DIR} ${ZSTD_INCLUDE_DIR})

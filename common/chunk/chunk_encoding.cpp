@@ -53,7 +53,7 @@ std::string EncodeChunk(const ChunkMesh& m, uint32_t generator_version) {
   put(static_cast<uint32_t>(m.key.x));
   put(static_cast<uint32_t>(m.key.y));
   put(static_cast<uint32_t>(m.key.z));
-  put(static_cast<uint32_t>(m.chunk_size));
+  put(static_cast<uint32_t>(m.chunk_size) | static_cast<uint32_t>(m.key.level) << 24);
   put(static_cast<uint32_t>(m.positions.size()));
   put(static_cast<uint32_t>(m.triangles.size()));
   for (const glm::ivec3& q : m.positions) {
@@ -91,7 +91,12 @@ Expected<ChunkMesh> DecodeChunk(const std::string& bytes, uint32_t* generator_ve
   const uint64_t need = uint64_t{vertices} * 18 + uint64_t{triangles} * 12;
   if (r.remaining() != need) return fail("chunk size does not match its counts");
   ChunkMesh m;
-  m.key = {static_cast<int32_t>(kx), static_cast<int32_t>(ky), static_cast<int32_t>(kz)};
+  const uint32_t level = size >> 24;
+  size &= 0xffffff;
+  if (level > kMaxLevel) return fail("chunk level out of range");
+  if (size == 0 || size > 4096) return fail("chunk size out of range");
+  m.key = {static_cast<int32_t>(kx), static_cast<int32_t>(ky), static_cast<int32_t>(kz),
+           static_cast<int32_t>(level)};
   m.chunk_size = static_cast<int>(size);
   m.positions.resize(vertices);
   m.normals.resize(vertices);

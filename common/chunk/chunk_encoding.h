@@ -1,10 +1,12 @@
 // The canonical byte encoding of a chunk mesh and its content hash.
 //
 // Layout (all little endian):
-//   "CVCH"  magic, u32 generator version, i32 key x, y, z, u32 chunk size,
+//   "CVCH"  magic, u32 generator version, i32 key x, y, z, u32 chunk size | level << 24
+//   (level 0: the plain chunk size, so level-0 bytes are those before levels existed),
 //   u32 vertex count V, u32 triangle count T,
 //   V x (i32 x, i32 y, i32 z)   fixed-point positions: 1/kPositionScale = 1/1024 voxel,
-//                               relative to the chunk's origin (key * chunk size voxels)
+//                               relative to the chunk's origin (key * chunk size voxels),
+//                               in level-0 voxels whatever the chunk's level
 //   V x u32                     octahedral normals: x in the low 16 bits, y in the high,
 //                               each an int16 snorm (value / 32767; chunk_mesh.h)
 //   V x u8                      copy ids (vertices sharing a lattice point)

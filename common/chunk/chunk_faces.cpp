@@ -4,6 +4,8 @@
 #include <bit>
 #include <cassert>
 
+#include <glm/common.hpp>
+
 namespace cave {
 namespace {
 
@@ -26,10 +28,16 @@ void ShiftRow(const uint64_t* row, int words, int by, uint64_t* out) {
 struct Leaves {
   int size, band, levels;
   const std::vector<std::vector<uint8_t>>* homogeneous;
+  const VoxelGrid* coarse;  // padded like the classification; null without a coarse band
 
-  // Edge of the leaf holding chunk voxel v: the largest aligned cube around v that is
-  // inside the interior [band, size - band)^3 and of one material, else 1.
+  bool Coarse(const glm::ivec3& v) const {
+    return coarse != nullptr && coarse->Get(v.x + 1, v.y + 1, v.z + 1);
+  }
+  // Edge of the leaf holding chunk voxel v: 2 in the coarse band (the coarser
+  // neighbour's voxel), else the largest aligned cube around v that is inside the
+  // interior [band, size - band)^3, of one material and clear of the coarse band, else 1.
   int LeafSize(const glm::ivec3& v) const {
+    if (Coarse(v)) return 2;
     for (int l = levels; l >= 1; --l) {
       const int s = 1 << l, n = size >> l;
       const glm::ivec3 c = v >> l, o = c << l;
@@ -46,13 +54,18 @@ struct Leaves {
 }  // namespace
 
 void ChunkOwnFaces(const VoxelGrid& window, const glm::ivec3& origin, const glm::ivec3& chunk_lo,
-                   int size, int band, ChunkFaceScratch* scratch,
-                   std::vector<BoundaryFace>* faces) {
+                   int size, int band, ChunkFaceScratch* scratch, std::vector<BoundaryFace>* faces,
+                   const VoxelGrid* coarse_band) {
   faces->clear();
   const int s = size;
   const glm::ivec3 c0 = chunk_lo - origin;
   VoxelGrid& e = scratch->padded;  // voxel (x, y, z) is chunk voxel (x - 1, y - 1, z - 1)
   e.AssignBox(window, c0 - 1, glm::ivec3(s + 2));
+  const VoxelGrid* coarse = nullptr;
+  if (coarse_band != nullptr) {
+    scratch->coarse.AssignBox(*coarse_band, c0 - 1, glm::ivec3(s + 2));
+    coarse = &scratch->coarse;
+  }
   const int words = e.words_per_row();
   // Bits 1..s of a padded row: the chunk's own voxels.
   std::vector<uint64_t> chunk_mask(words, 0), shifted(words), both(words), either(words);
@@ -90,7 +103,8 @@ void ChunkOwnFaces(const VoxelGrid& window, const glm::ivec3& origin, const glm:
             const int bit = 2 * x + 1;
             const bool stone = Bit(both.data(), bit) && Bit(both.data(), bit + 1);
             const bool air = !Bit(either.data(), bit) && !Bit(either.data(), bit + 1);
-            hom[1][x + n * (y + n * z)] = stone ? 1 : (air ? 2 : 0);
+            const bool in_band = coarse != nullptr && coarse->Get(bit, 2 * y + 1, 2 * z + 1);
+            hom[1][x + n * (y + n * z)] = in_band ? 0 : (stone ? 1 : (air ? 2 : 0));
           }
           continue;
         }
@@ -104,7 +118,7 @@ void ChunkOwnFaces(const VoxelGrid& window, const glm::ivec3& origin, const glm:
         }
       }
   }
-  const Leaves leaves{s, band, levels, &hom};
+  const Leaves leaves{s, band, levels, &hom, coarse};
 
   // Unit faces between an air voxel of the chunk and a stone neighbour, axis by axis.
   for (int axis = 0; axis < 3; ++axis) {
@@ -137,6 +151,11 @@ void ChunkOwnFaces(const VoxelGrid& window, const glm::ivec3& origin, const glm:
                 const int shift = std::countr_zero(static_cast<unsigned>(edge));
                 owner = (holder >> shift) << shift;
                 if (a[u] != owner[u] || a[v] != owner[v]) continue;  // emitted at its corner
+              } else if (leaves.Coarse(a) && coarse->Get(b.x + 1, b.y + 1, b.z + 1)) {
+                // Two coarse voxels across the chunk's face: the coarser level's face.
+                edge = 2;
+                owner = (a >> 1) << 1;
+                if (a[u] != owner[u] || a[v] != owner[v]) continue;
               }
               BoundaryFace face;
               face.axis = static_cast<uint8_t>(axis);
@@ -154,8 +173,61 @@ void ChunkOwnFaces(const VoxelGrid& window, const glm::ivec3& origin, const glm:
   std::sort(faces->begin(), faces->end());
 }
 
+namespace {
+
+// AddMarginFaces next to coarser chunks: voxel by voxel (the band is rare: only chunks
+// of a mixed-level cover next to a coarser one have it).
+void AddBandMarginFaces(const VoxelGrid& window, const glm::ivec3& origin,
+                        const glm::ivec3& chunk_lo, int size, int margin, const VoxelGrid& band,
+                        std::vector<BoundaryFace>* faces) {
+  const glm::ivec3 clo = chunk_lo - origin, chi = clo + size;
+  const glm::ivec3 lo = clo - 2 * margin, hi = chi + 2 * margin;
+  assert(lo.x >= 1 && lo.y >= 1 && lo.z >= 1 && hi.x < window.nx() && hi.y < window.ny() &&
+         hi.z < window.nz());
+  for (int z = lo.z; z < hi.z; ++z)
+    for (int y = lo.y; y < hi.y; ++y)
+      for (int x = lo.x; x < hi.x; ++x) {
+        const glm::ivec3 p(x, y, z);
+        if (window.Get(x, y, z)) continue;
+        const glm::ivec3 out = glm::max(clo - p, p - (chi - 1));  // > 0 on axes outside
+        const int distance = std::max({out.x, out.y, out.z});
+        if (distance <= 0) continue;  // the chunk's own voxel
+        const bool p_band = band.Get(x, y, z);
+        if (distance > margin && !p_band) continue;
+        const glm::ivec3 vl = p + origin;  // lattice
+        for (int axis = 0; axis < 3; ++axis) {
+          const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+          for (int side = -1; side <= 1; side += 2) {
+            glm::ivec3 q = p;
+            q[axis] += side;
+            if (!window.Get(q.x, q.y, q.z)) continue;
+            BoundaryFace f;
+            f.axis = static_cast<uint8_t>(axis);
+            f.plane = side > 0 ? vl[axis] + 1 : vl[axis];
+            f.u0 = vl[u];
+            f.v0 = vl[v];
+            f.size = 1;
+            f.normal_positive = side < 0;  // the air voxel is on the + side of the plane
+            if (p_band && band.Get(q.x, q.y, q.z)) {
+              // Both coarse: the coarser voxel's whole face, from its lowest corner.
+              if ((vl[u] & 1) != 0 || (vl[v] & 1) != 0) continue;
+              f.size = 2;
+            }
+            faces->push_back(f);
+          }
+        }
+      }
+}
+
+}  // namespace
+
 void AddMarginFaces(const VoxelGrid& window, const glm::ivec3& origin, const glm::ivec3& chunk_lo,
-                    int size, int margin, std::vector<BoundaryFace>* faces) {
+                    int size, int margin, std::vector<BoundaryFace>* faces,
+                    const VoxelGrid* coarse_band) {
+  if (coarse_band != nullptr) {
+    AddBandMarginFaces(window, origin, chunk_lo, size, margin, *coarse_band, faces);
+    return;
+  }
   const glm::ivec3 lo = chunk_lo - margin - origin, hi = chunk_lo + size + margin - origin;
   const glm::ivec3 clo = chunk_lo - origin, chi = clo + size;
   assert(lo.x >= 1 && lo.y >= 1 && lo.z >= 1 && hi.x < window.nx() && hi.y < window.ny() &&

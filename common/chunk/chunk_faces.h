@@ -32,6 +32,7 @@ namespace cave {
 // Reused buffers of ChunkOwnFaces (one per thread).
 struct ChunkFaceScratch {
   VoxelGrid padded;                               // the chunk grown by one voxel
+  VoxelGrid coarse;                               // the coarse band, padded alike
   std::vector<std::vector<uint8_t>> homogeneous;  // per level: 1 stone, 2 air, 0 mixed
 };
 
@@ -39,15 +40,24 @@ struct ChunkFaceScratch {
 // lattice coordinates. `window` is the final classification, its voxel (0, 0, 0) at
 // lattice `origin`; it must hold the chunk [chunk_lo, chunk_lo + size) grown by one
 // voxel (asserted). `size` is a power of two, `band` >= 1 the finest band B.
+// With `coarse_band` (a grid like `window`, coarse_band.h; chunk_lo even), the leaves in
+// the band are exactly its aligned 2^3 cubes, no interior leaf meets it, and a face
+// between two band voxels across the chunk's face is their whole 2 x 2 face.
 void ChunkOwnFaces(const VoxelGrid& window, const glm::ivec3& origin, const glm::ivec3& chunk_lo,
-                   int size, int band, ChunkFaceScratch* scratch, std::vector<BoundaryFace>* faces);
+                   int size, int band, ChunkFaceScratch* scratch, std::vector<BoundaryFace>* faces,
+                   const VoxelGrid* coarse_band = nullptr);
 
 // Appends the unit faces of the margin shell: every air voxel of the chunk grown by
 // `margin`, outside the chunk, against each stone neighbour (what the neighbouring
 // chunks have in their finest band). Order: voxels in (z, y, x) order, then axis x, y,
 // z, then the - side before the + side. The window must hold the chunk grown by
 // margin + 1 (asserted).
+// With `coarse_band` (chunk_lo even), the shell also takes the band's voxels out to
+// 2 * margin from the chunk (the coarser chunks' finest band, counted in their voxels),
+// and a face between two band voxels is their whole 2 x 2 face, emitted once; the window
+// must then hold the chunk grown by 2 * margin + 1.
 void AddMarginFaces(const VoxelGrid& window, const glm::ivec3& origin, const glm::ivec3& chunk_lo,
-                    int size, int margin, std::vector<BoundaryFace>* faces);
+                    int size, int margin, std::vector<BoundaryFace>* faces,
+                    const VoxelGrid* coarse_band = nullptr);
 
 }  // namespace cave

@@ -31,13 +31,13 @@ VoxelGrid FinalChunkClassification(const WorldField& field, const ChunkKey& key)
   return out;
 }
 
-GeneratedChunk GenerateChunk(const WorldField& field, const ChunkKey& key) {
+GeneratedChunk GenerateChunk(const WorldField& field, const ChunkKey& key, uint32_t coarser_mask) {
   // One pipeline per thread: its buffers are reused from chunk to chunk, whatever field
   // they serve (Bind() takes the field's geometry afresh).
   thread_local std::unique_ptr<ChunkPipeline> pipeline;
   if (pipeline == nullptr) pipeline = std::make_unique<ChunkPipeline>(field);
   pipeline->Bind(field);
-  pipeline->Run(key);
+  pipeline->Run(key, coarser_mask);
   return pipeline->TakeResult();
 }
 

@@ -54,13 +54,18 @@ struct ChunkStats {
 };
 
 struct GeneratedChunk {
-  ChunkMesh mesh;
-  std::string bytes;  // EncodeChunk(mesh, kGeneratorVersion): the canonical encoding
-  uint64_t hash = 0;  // HashBytes(bytes)
+  ChunkMesh mesh;             // mesh.key carries the level
+  uint32_t coarser_mask = 0;  // the coarser neighbours it was made for (coarse_band.h)
+  std::string bytes;          // EncodeChunk(mesh, kGeneratorVersion): the canonical encoding
+  uint64_t hash = 0;          // HashBytes(bytes)
   ChunkStats stats;
 };
 
-GeneratedChunk GenerateChunk(const WorldField& field, const ChunkKey& key);
+// Chunk `key` at its level, next to the coarser neighbours of `coarser_mask` (chunk_key.h
+// neighbour bits; coarse_band.h). `field` is the world's level-0 field.
+// Preconditions (asserted): as ChunkPipeline::Classify.
+GeneratedChunk GenerateChunk(const WorldField& field, const ChunkKey& key,
+                             uint32_t coarser_mask = 0);
 
 // The final classification (after both cleanup passes) of the chunk's own voxels: what
 // the chunk's octree is built from. For tests and tools.

@@ -42,4 +42,17 @@ struct ChunkKey {
   }
 };
 
+// The 26 neighbour directions of a chunk (each component in -1..1, not all 0) as bits
+// of a neighbour mask: bit (dx + 1) + 3 (dy + 1) + 9 (dz + 1), less one past the centre
+// (13), so the bits run 0..25 in z, y, x order.
+inline constexpr uint32_t kAllNeighbours = (1u << 26) - 1;
+inline int NeighbourBit(const glm::ivec3& d) {
+  const int i = (d.x + 1) + 3 * (d.y + 1) + 9 * (d.z + 1);
+  return i > 13 ? i - 1 : i;
+}
+inline glm::ivec3 NeighbourDirection(int bit) {
+  const int i = bit >= 13 ? bit + 1 : bit;
+  return glm::ivec3(i % 3 - 1, (i / 3) % 3 - 1, i / 9 - 1);
+}
+
 }  // namespace cave

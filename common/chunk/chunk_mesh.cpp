@@ -19,7 +19,7 @@ int16_t ToSnorm16(double v) {
 }  // namespace
 
 glm::i64vec3 ChunkMesh::WorldPosition(size_t i) const {
-  return glm::i64vec3(positions[i]) + glm::i64vec3(key.Origin(chunk_size)) * kPositionScale;
+  return glm::i64vec3(positions[i]) + glm::i64vec3(key.Origin0(chunk_size)) * kPositionScale;
 }
 
 Mesh ChunkMesh::ToMesh(double voxel_size) const {

@@ -4,11 +4,13 @@
 
 #include <algorithm>
 #include <bit>
+#include <cassert>
 #include <chrono>
 #include <cmath>
 
 #include "common/chunk/chunk_encoding.h"
 #include "common/chunk/chunk_faces.h"
+#include "common/chunk/coarse_band.h"
 #include "common/surface/boundary_mesh.h"
 #include "common/surface/laplacian_smoothing.h"
 #include "common/surface/occupancy.h"
@@ -59,26 +61,34 @@ void ChunkPipeline::Bind(const WorldField& field) {
   halo_ = field.world().spec().cleanup_extent;
 }
 
-void ChunkPipeline::Classify(const ChunkKey& key) {
+void ChunkPipeline::Classify(const ChunkKey& key, uint32_t coarser_mask) {
+  assert(key.level >= 0 && key.level <= kMaxLevel && (coarser_mask == 0 || key.level < kMaxLevel));
   key_ = key;
+  mask_ = coarser_mask & kAllNeighbours;
   result_ = GeneratedChunk{};
   result_.mesh.key = key;
   result_.mesh.chunk_size = size_;
+  result_.coarser_mask = mask_;
   own_faces_ = 0;
   chunk_lo_ = key.Origin(size_);
-  const int reach = margin_ + 1 + 2 * halo_;
-  origin_ = chunk_lo_ - reach;
-  field_->Classify(origin_, glm::ivec3(size_ + 2 * reach), &window_, &result_.stats.classify);
+  reach_ = margin_ + 1 + 2 * halo_;
+  // Next to a coarser chunk the margin reaches 2M into the band (chunk_faces.h), and the
+  // window starts on the coarser lattice (coarse_band.h).
+  if (mask_ != 0) reach_ = (std::max(reach_, 2 * margin_ + 2) + 1) & ~1;
+  origin_ = chunk_lo_ - reach_;
+  field_->AtLevel(key.level).Classify(origin_, glm::ivec3(size_ + 2 * reach_), &window_,
+                                      &result_.stats.classify);
 }
 
 void ChunkPipeline::Cleanup() {
-  const int reach = margin_ + 1 + 2 * halo_;
+  const int reach = reach_;
   const glm::ivec3 size(size_ + 2 * reach), chunk_lo(reach), chunk_size(size_);
   ChunkStats& st = result_.stats;
   // A chunk whose own raw voxels are all stone, with S >= H, keeps them all: they form
   // one stone component spanning S >= H (not small), and the air pass turns nothing
-  // into air. It has no air voxel, hence no face, so nothing else of the window matters.
-  if (size_ >= halo_) {
+  // into air. It has no air voxel, hence no face, so nothing else of the window matters
+  // (unless a coarse band brings air: then the rest is needed).
+  if (size_ >= halo_ && mask_ == 0) {
     bool all_stone = true;
     for (int z = reach; z < reach + size_ && all_stone; ++z)
       for (int y = reach; y < reach + size_ && all_stone; ++y) {
@@ -101,19 +111,23 @@ void ChunkPipeline::Cleanup() {
   // is the chunk grown by M + 1.
   FlipSmallComponents(&window_, false, halo_, glm::ivec3(halo_), size - 2 * halo_, chunk_lo,
                       chunk_size, &st.air_pass);
+  if (mask_ != 0) {
+    ApplyCoarseBand(*field_, key_, mask_, size_, margin_, halo_, origin_, &window_, &band_,
+                    &band_scratch_, &st.classify);
+  }
 }
 
 void ChunkPipeline::OctreeAndFaces() {
   // Steps 3-4: the faces the chunk's octree and air flood fill would give, computed
   // from the final classification directly (chunk_faces.h).
-  ChunkOwnFaces(window_, origin_, chunk_lo_, size_, margin_, &face_scratch_, &faces_);
+  ChunkOwnFaces(window_, origin_, chunk_lo_, size_, margin_, &face_scratch_, &faces_, band());
   own_faces_ = faces_.size();
   result_.stats.faces = own_faces_;
 }
 
 void ChunkPipeline::Mesh() {
-  const Occupancy occ{&window_, origin_};
-  AddMarginFaces(window_, origin_, chunk_lo_, size_, margin_, &faces_);
+  const Occupancy occ{&window_, origin_, band()};
+  AddMarginFaces(window_, origin_, chunk_lo_, size_, margin_, &faces_, band());
   BoundaryMeshStats mesh_stats;
   BuildBoundaryMesh(faces_, occ, true, &mesh_stats, &triangle_face_, &mesh_scratch_, &lattice_);
   result_.stats.tjunctions_split = mesh_stats.tjunctions_split;
@@ -143,12 +157,16 @@ void ChunkPipeline::EncodeAndHash() {
       }
     }
     std::sort(used_.begin(), used_.end());
-    const glm::i64vec3 origin_q = glm::i64vec3(chunk_lo_) * kPositionScale;
+    // World fixed point in level-0 voxels: a level-l lattice unit is 2^l of them. The
+    // scale is a power of two, so p * scale is the level-0 product exactly (coarse_band.h).
+    const int64_t unit = kPositionScale << key_.level;
+    const double scale = static_cast<double>(unit);
+    const glm::i64vec3 origin_q = glm::i64vec3(chunk_lo_) * unit;
     for (uint32_t v : used_) {
       remap_[v] = static_cast<uint32_t>(out.positions.size());
       const glm::dvec3& p = mesh_.positions[v];
-      const glm::i64vec3 q(std::llround(p.x * kPositionScale), std::llround(p.y * kPositionScale),
-                           std::llround(p.z * kPositionScale));
+      const glm::i64vec3 q(std::llround(p.x * scale), std::llround(p.y * scale),
+                           std::llround(p.z * scale));
       out.positions.push_back(glm::ivec3(q - origin_q));
       out.normals.push_back(EncodeOctahedral(normals_[v]));
       out.copies.push_back(lattice_.vertices[v].copy);
@@ -174,10 +192,10 @@ void ChunkPipeline::EncodeAndHash() {
   result_.hash = HashBytes(result_.bytes);
 }
 
-void ChunkPipeline::Run(const ChunkKey& key) {
+void ChunkPipeline::Run(const ChunkKey& key, uint32_t coarser_mask) {
   PhaseClock clock;
   PhaseSeconds wall, cpu;
-  Classify(key);
+  Classify(key, coarser_mask);
   clock.Lap(&wall.classify, &cpu.classify);
   Cleanup();
   clock.Lap(&wall.cleanup, &cpu.cleanup);

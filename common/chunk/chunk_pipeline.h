@@ -25,6 +25,7 @@
 
 #include "common/chunk/chunk_faces.h"
 #include "common/chunk/chunk_generator.h"
+#include "common/chunk/coarse_band.h"
 #include "common/mesh/mesh.h"
 #include "common/octree/voxel_grid.h"
 #include "common/surface/boundary_face.h"
@@ -43,8 +44,11 @@ class ChunkPipeline {
   // Serves `field` from now on (the buffers stay).
   void Bind(const WorldField& field);
 
-  // Starts chunk `key`: resets the result and classifies its window.
-  void Classify(const ChunkKey& key);
+  // Starts chunk `key` (any level, served from the bound level-0 field's AtLevel)
+  // with the given coarser mask (coarse_band.h; 0 = no coarser neighbour): resets the
+  // result and classifies its window. Precondition (asserted): 0 <= level <= kMaxLevel,
+  // and level < kMaxLevel if coarser_mask != 0.
+  void Classify(const ChunkKey& key, uint32_t coarser_mask = 0);
   void Cleanup();
   void OctreeAndFaces();
   bool has_faces() const { return own_faces_ > 0; }
@@ -53,7 +57,7 @@ class ChunkPipeline {
   void EncodeAndHash();
 
   // All phases with their wall and CPU seconds recorded in the result's stats.
-  void Run(const ChunkKey& key);
+  void Run(const ChunkKey& key, uint32_t coarser_mask = 0);
 
   // The chunk after EncodeAndHash (moved out: call once per chunk).
   GeneratedChunk TakeResult() { return std::move(result_); }
@@ -65,9 +69,15 @@ class ChunkPipeline {
   const glm::ivec3& window_origin() const { return origin_; }
 
  private:
-  const WorldField* field_;
+  const VoxelGrid* band() const { return mask_ != 0 ? &band_ : nullptr; }
+
+  const WorldField* field_;  // level 0
   int size_, margin_, halo_;
+  int reach_ = 0;  // the window is the chunk grown by reach_
   ChunkKey key_;
+  uint32_t mask_ = 0;
+  VoxelGrid band_;  // the coarse band over the window, when mask_ != 0
+  CoarseBandScratch band_scratch_;
   glm::ivec3 chunk_lo_{0}, origin_{0};
   VoxelGrid window_;
   ChunkFaceScratch face_scratch_;

@@ -59,8 +59,23 @@ RegionReport ValidateRegion(const std::vector<const ChunkMesh*>& chunks, double 
   RegionReport report;
   const WeldedRegion welded = WeldChunks(chunks, voxel_size);
   report.mesh = ValidateMesh(welded.mesh);
-  std::set<std::tuple<int32_t, int32_t, int32_t>> present;
-  for (const ChunkMesh* m : chunks) present.insert({m->key.x, m->key.y, m->key.z});
+  // What the set covers, at any level: a cell is covered if the set holds it, one of
+  // its ancestors (a coarser chunk containing it) or one of its descendants.
+  std::set<ChunkKey> present, ancestors;
+  for (const ChunkMesh* m : chunks) {
+    present.insert(m->key);
+    for (ChunkKey k = m->key; k.level < kMaxLevel;) {
+      k = k.Parent();
+      if (!ancestors.insert(k).second) break;
+    }
+  }
+  const auto covered = [&](ChunkKey k) {
+    if (ancestors.count(k) != 0) return true;
+    for (; k.level <= kMaxLevel; k = k.Parent()) {
+      if (present.count(k) != 0) return true;
+    }
+    return false;
+  };
 
   // Undirected edges with the triangles (and their local corners) using them.
   struct EdgeUse {
@@ -105,7 +120,7 @@ RegionReport ValidateRegion(const std::vector<const ChunkMesh*>& chunks, double 
           if (lo && hi) valid = false;
           k[a] += hi ? 1 : (lo ? -1 : 0);
         }
-        outer = valid && present.count({k.x, k.y, k.z}) == 0;
+        outer = valid && !covered(ChunkKey(k.x, k.y, k.z, m.key.level));
       }
       if (outer) {
         ++report.outer_open_edges;

@@ -19,7 +19,8 @@ struct WeldedRegion {
   std::vector<uint32_t> triangle_chunk;  // index into the input list, per triangle
 };
 
-// Does not keep the pointers. Chunks must have distinct keys and one chunk size.
+// Does not keep the pointers. Chunks must have distinct keys and one chunk size; they may
+// be of mixed levels (a cover: none overlapping another).
 WeldedRegion WeldChunks(const std::vector<const ChunkMesh*>& chunks, double voxel_size);
 
 struct RegionReport {

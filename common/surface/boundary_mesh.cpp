@@ -212,8 +212,15 @@ class FaceMesher {
       const glm::ivec3 q = p + dir;
       int code = -1;
       if (AlternatingAirSide(f, step > 0 ? p : q, step > 0 ? q : p, axis, &code)) {
-        Add(SurfaceVertex{p + q, static_cast<uint8_t>(kMidpointCopyBase + code)}, out);
-        ++stats_->alternating_edge_splits;
+        if (!occ_.CoarseEdge(step > 0 ? p : q, axis)) {
+          Add(SurfaceVertex{p + q, static_cast<uint8_t>(kMidpointCopyBase + code)}, out);
+          ++stats_->alternating_edge_splits;
+        } else if ((p[axis] & 1) == 0) {
+          // A coarser level's unit edge [p, p + 2 * dir]: one midpoint, at q, as the
+          // coarser chunk puts it (coarse_band.h); nothing on its second half.
+          Add(SurfaceVertex{2 * q, static_cast<uint8_t>(kMidpointCopyBase + code)}, out);
+          ++stats_->alternating_edge_splits;
+        }
       }
       const int qa = a[axis] + k * step;  // q[axis]
       if (k < steps && next_corner < line_.size() && line_[next_corner] == qa) {

@@ -16,6 +16,28 @@ namespace cave {
 struct Occupancy {
   const VoxelGrid* grid = nullptr;
   glm::ivec3 origin{0};
+  // Optional, laid out like `grid`: the voxels that are a coarser level's voxels (the
+  // coarse band of common/chunk/coarse_band.h: aligned 2^3 cubes). Outside it: none.
+  const VoxelGrid* coarse = nullptr;
+
+  bool Coarse(const glm::ivec3& v) const {
+    if (coarse == nullptr) return false;
+    const glm::ivec3 g = v - origin;
+    return coarse->InBounds(g.x, g.y, g.z) && coarse->Get(g.x, g.y, g.z);
+  }
+  // Whether the unit edge from lattice point p along `axis` is half of a coarser
+  // level's edge: its four voxels all lie in the coarse band.
+  bool CoarseEdge(const glm::ivec3& p, int axis) const {
+    if (coarse == nullptr) return false;
+    const int c = (axis + 1) % 3, d = (axis + 2) % 3;
+    for (int i = 0; i < 4; ++i) {
+      glm::ivec3 v = p;
+      v[c] -= i & 1;
+      v[d] -= i >> 1;
+      if (!Coarse(v)) return false;
+    }
+    return true;
+  }
 
   bool Stone(const glm::ivec3& v) const {
     const glm::ivec3 g = v - origin;

@@ -93,19 +93,32 @@ struct WorldField::BrickWork {
   }
 };
 
-WorldField::WorldField(const World& world, size_t brick_cache_bytes)
+WorldField::WorldField(const World& world, size_t brick_cache_bytes, int level)
     : world_(world),
+      level_(level),
+      brick_cache_bytes_(brick_cache_bytes),
       // The noise's own seed (World::Build resolved an unset one to the world seed);
       // generator 2 read the world seed here, ignoring a spec's noise.seed.
       noise_(NoiseParams{world.spec().noise.kind,
                          world.spec().noise.seed.value_or(world.spec().seed),
                          world.spec().noise.frequency, world.spec().noise.octaves}),
       noise_batch_(noise_),
-      voxel_size_(world.spec().voxel_size),
+      // A power of two times the spec's size: exact, so every level's voxel centres are
+      // the same doubles whichever way they are computed.
+      voxel_size_(std::ldexp(world.spec().voxel_size, level)),
       bias_exponent_(BiasExponent(world.spec().bias)),
       cache_(std::make_unique<BrickCache>(brick_cache_bytes)) {}
 
 WorldField::~WorldField() = default;
+
+const WorldField& WorldField::AtLevel(int level) const {
+  if (level == level_) return *this;
+  assert(level_ == 0 && level > 0 && level <= kMaxLevel);
+  std::call_once(level_once_[level], [&] {
+    levels_[level] = std::make_unique<WorldField>(world_, brick_cache_bytes_ / 16, level);
+  });
+  return *levels_[level];
+}
 
 bool WorldField::EvaluateVoxel(const glm::ivec3& v, const std::vector<uint32_t>& candidates,
                                ClassifyStats* stats) const {

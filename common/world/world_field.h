@@ -28,9 +28,12 @@
 // brick cache is internally synchronised).
 #pragma once
 
+#include <array>
+#include <cassert>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -59,9 +62,25 @@ class WorldField {
   // voxels, far more than the halo of any region in flight.
   static constexpr size_t kDefaultBrickCacheBytes = size_t{64} << 20;
 
-  // Keeps a reference to `world`, which must outlive the field.
-  explicit WorldField(const World& world, size_t brick_cache_bytes = kDefaultBrickCacheBytes);
+  // Coarser levels exist up to this one (chunk_key.h's kMaxLevel says the same).
+  static constexpr int kMaxLevel = 8;
+
+  // The field of `level`: voxels 2^level times the spec's voxel size (a level-l voxel v
+  // is the cube [v, v + 1) * voxel_size * 2^l, decided at its centre like every voxel,
+  // DESIGN.md Levels of detail). Keeps a reference to `world`, which must outlive the
+  // field. Precondition (asserted): 0 <= level <= kMaxLevel.
+  explicit WorldField(const World& world, size_t brick_cache_bytes = kDefaultBrickCacheBytes,
+                      int level = 0);
   ~WorldField();
+
+  // The field of the same world at `level` (this one for level() == level), created on
+  // first use and owned by this field, with a brick cache of a sixteenth of this one's
+  // budget (coarse levels hold few bricks: a level has an eighth of the voxels of the
+  // one below). Thread-safe; the reference lives as long as this field.
+  // Precondition (asserted): level() <= level <= kMaxLevel, called on a level-0 field
+  // or for its own level.
+  const WorldField& AtLevel(int level) const;
+  int level() const { return level_; }
 
   // The raw material (before cleanup) of one voxel; true for stone.
   bool IsStone(const glm::ivec3& voxel) const;
@@ -93,11 +112,16 @@ class WorldField {
   RawBrick ClassifyBrickWith(BrickWork* work) const;
 
   const World& world_;
+  int level_;
+  size_t brick_cache_bytes_;
   FractalNoise noise_;
   NoiseBatch noise_batch_;  // noise_ over arrays of points, bit for bit (noise_batch.h)
   double voxel_size_;
   double bias_exponent_;  // BiasExponent(spec.bias), computed once
   std::unique_ptr<BrickCache> cache_;
+  // The coarser levels' fields (AtLevel), each made once.
+  mutable std::array<std::once_flag, kMaxLevel + 1> level_once_;
+  mutable std::array<std::unique_ptr<WorldField>, kMaxLevel + 1> levels_;
 };
 
 }  // namespace cave
