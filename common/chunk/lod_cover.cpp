@@ -6,8 +6,8 @@
 #include <cmath>
 #include <limits>
 #include <optional>
-#include <set>
 #include <string>
+#include <unordered_set>
 #include <utility>
 
 namespace cave {
@@ -51,26 +51,72 @@ Cell Ancestor(const Cell& c, int from, int to) {
   return Cell(c.x >> s, c.y >> s, c.z >> s);
 }
 
-// The chunk of `cover` at a level in [lowest, highest] that contains level-`level` cell c,
-// if any (at most one can, since cover chunks do not overlap).
-std::optional<ChunkKey> CoveringChunk(const std::set<ChunkKey>& cover, const Cell& c, int level,
-                                      int lowest, int highest) {
-  for (int lv = std::max(lowest, level); lv <= highest; ++lv) {
-    const std::optional<ChunkKey> k = KeyOf(Ancestor(c, level, lv), lv);
+// Chunk keys hashed for the look-ups below (only looked up and iterated into a queue or
+// a list that is sorted afterwards, so the table's order cannot reach the result).
+struct KeyHash {
+  size_t operator()(const ChunkKey& k) const noexcept {
+    uint64_t h = static_cast<uint32_t>(k.x) * 0x9E3779B97F4A7C15ull +
+                 static_cast<uint32_t>(k.y) * 0xC2B2AE3D27D4EB4Full +
+                 static_cast<uint32_t>(k.z) * 0x165667B19E3779F9ull +
+                 static_cast<uint32_t>(k.level);
+    h ^= h >> 31;  // splitmix64's finaliser
+    h *= 0xBF58476D1CE4E5B9ull;
+    return static_cast<size_t>(h ^ (h >> 29));
+  }
+};
+using KeySet = std::unordered_set<ChunkKey, KeyHash>;
+
+// The chunk of `cover` at a level in [lowest, highest] (lowest > key.level) whose closed
+// box meets the closed box of `key` without containing it, if any: at level lv those are
+// the level-lv cells over key's 3x3x3 neighbourhood, at most 2 per axis.
+std::optional<ChunkKey> TouchingChunk(const KeySet& cover, const ChunkKey& key, int lowest,
+                                      int highest) {
+  const Cell c = CellOf(key);
+  for (int lv = lowest; lv <= highest; ++lv) {
+    const Cell lo = Ancestor(c - Cell(1), key.level, lv);
+    const Cell hi = Ancestor(c + Cell(1), key.level, lv);
+    const Cell own = Ancestor(c, key.level, lv);
+    for (int64_t x = lo.x; x <= hi.x; ++x)
+      for (int64_t y = lo.y; y <= hi.y; ++y)
+        for (int64_t z = lo.z; z <= hi.z; ++z) {
+          if (Cell(x, y, z) == own) continue;  // contains key: an overlap, not a neighbour
+          const std::optional<ChunkKey> k = KeyOf(Cell(x, y, z), lv);
+          if (k && cover.count(*k)) return k;
+        }
+  }
+  return std::nullopt;
+}
+
+// The chunk of `cover` at a level in [lowest, highest] that contains `key`, if any.
+std::optional<ChunkKey> ContainingChunk(const KeySet& cover, const ChunkKey& key, int lowest,
+                                        int highest) {
+  for (int lv = lowest; lv <= highest; ++lv) {
+    const std::optional<ChunkKey> k = KeyOf(Ancestor(CellOf(key), key.level, lv), lv);
     if (k && cover.count(*k)) return k;
   }
   return std::nullopt;
 }
 
-// Rule 3 of the header: one look-up per direction, for the parent of the neighbour cell.
-uint32_t CoarserMask(const std::set<ChunkKey>& cover, const ChunkKey& key) {
+// Rule 3 of the header. The parents of the 26 neighbour cells are at most 8 cells: look
+// those up once, then give each direction the bit of its cell's parent.
+uint32_t CoarserMask(const KeySet& cover, const ChunkKey& key) {
   if (key.level >= kMaxLevel) return 0;
+  const int up = key.level + 1;
+  const Cell c = CellOf(key);
+  const Cell lo = Ancestor(c - Cell(1), key.level, up), hi = Ancestor(c + Cell(1), key.level, up);
+  bool coarse[2][2][2] = {};
+  bool any = false;
+  for (int64_t x = lo.x; x <= hi.x; ++x)
+    for (int64_t y = lo.y; y <= hi.y; ++y)
+      for (int64_t z = lo.z; z <= hi.z; ++z) {
+        const std::optional<ChunkKey> k = KeyOf(Cell(x, y, z), up);
+        if (k && cover.count(*k)) any = coarse[x - lo.x][y - lo.y][z - lo.z] = true;
+      }
+  if (!any) return 0;
   uint32_t mask = 0;
   for (int bit = 0; bit < kNeighbourCount; ++bit) {
-    const Cell n = CellOf(key) + Cell(NeighbourDirection(bit));
-    const std::optional<ChunkKey> parent =
-        KeyOf(Ancestor(n, key.level, key.level + 1), key.level + 1);
-    if (parent && cover.count(*parent)) mask |= 1u << bit;
+    const Cell p = Ancestor(c + Cell(NeighbourDirection(bit)), key.level, up) - lo;
+    if (coarse[p.x][p.y][p.z]) mask |= 1u << bit;
   }
   return mask;
 }
@@ -126,7 +172,7 @@ bool Inside(const Cell& c, int level, const ChunkRange& r) {
 }
 
 // Replaces *cover's chunk `k` (level >= 1) by its 8 children and queues them.
-void Split(const ChunkKey& k, std::set<ChunkKey>* cover, std::vector<ChunkKey>* work) {
+void Split(const ChunkKey& k, KeySet* cover, std::vector<ChunkKey>* work) {
   assert(k.level >= 1);
   cover->erase(k);
   for (int i = 0; i < 8; ++i) {
@@ -190,7 +236,7 @@ Expected<std::vector<CoverChunk>> LodCover(const ChunkRange& region, const LodPo
   const int top = static_cast<int>(policy.level_start.size());
   const ChunkRange top_range{Ancestor(region.lo, 0, top), Ancestor(region.hi, 0, top)};
   if (top_range.Count() > max_chunks) return too_many();
-  std::set<ChunkKey> cover;
+  KeySet cover;
   std::vector<ChunkKey> stack;
   for (int64_t x = top_range.lo.x; x <= top_range.hi.x; ++x)
     for (int64_t y = top_range.lo.y; y <= top_range.hi.y; ++y)
@@ -224,13 +270,9 @@ Expected<std::vector<CoverChunk>> LodCover(const ChunkRange& region, const LodPo
     const ChunkKey f = work.back();
     work.pop_back();
     if (f.level + 2 > top || !cover.count(f)) continue;
-    for (int bit = 0; bit < kNeighbourCount; ++bit) {
-      const Cell n = CellOf(f) + Cell(NeighbourDirection(bit));
-      while (const std::optional<ChunkKey> coarse =
-                 CoveringChunk(cover, n, f.level, f.level + 2, top)) {
-        Split(*coarse, &cover, &work);
-        if (cover.size() > max_chunks) return too_many();
-      }
+    while (const std::optional<ChunkKey> coarse = TouchingChunk(cover, f, f.level + 2, top)) {
+      Split(*coarse, &cover, &work);
+      if (cover.size() > max_chunks) return too_many();
     }
   }
 
@@ -252,30 +294,29 @@ Expected<std::vector<CoverChunk>> LodCover(const ChunkRange& region, const LodPo
 }
 
 Expected<std::vector<CoverChunk>> CoverOfKeys(const std::vector<ChunkKey>& keys) {
-  std::set<ChunkKey> cover;
+  KeySet cover;
+  cover.reserve(keys.size());
+  int top = 0;  // no look-up above the coarsest level present
   for (const ChunkKey& k : keys) {
     if (k.level < 0 || k.level > kMaxLevel) {
       return Unexpected("chunk " + k.ToString() + " has level " + std::to_string(k.level) +
                         ", outside 0.." + std::to_string(kMaxLevel));
     }
     if (!cover.insert(k).second) return Unexpected("chunk " + k.ToString() + " appears twice");
+    top = std::max(top, k.level);
   }
   for (const ChunkKey& k : keys) {
-    if (const std::optional<ChunkKey> outer =
-            CoveringChunk(cover, CellOf(k), k.level, k.level + 1, kMaxLevel)) {
+    if (const std::optional<ChunkKey> outer = ContainingChunk(cover, k, k.level + 1, top)) {
       return Unexpected("chunks " + k.ToString() + " and " + outer->ToString() +
                         " overlap (the second contains the first)");
     }
   }
+  // Every imbalance is seen from its finer side.
   for (const ChunkKey& k : keys) {
-    for (int bit = 0; bit < kNeighbourCount; ++bit) {
-      const Cell n = CellOf(k) + Cell(NeighbourDirection(bit));
-      if (const std::optional<ChunkKey> coarse =
-              CoveringChunk(cover, n, k.level, k.level + 2, kMaxLevel)) {
-        return Unexpected("chunks " + k.ToString() + " and " + coarse->ToString() +
-                          " touch but are " + std::to_string(coarse->level - k.level) +
-                          " levels apart (at most 1 is allowed)");
-      }
+    if (const std::optional<ChunkKey> coarse = TouchingChunk(cover, k, k.level + 2, top)) {
+      return Unexpected("chunks " + k.ToString() + " and " + coarse->ToString() +
+                        " touch but are " + std::to_string(coarse->level - k.level) +
+                        " levels apart (at most 1 is allowed)");
     }
   }
   std::vector<CoverChunk> result;

@@ -66,7 +66,7 @@ Expected<std::vector<CoverChunk>> LodCover(const ChunkRange& region, const LodPo
 // in 0..kMaxLevel, that no two keys overlap (nor repeat) and that any two that touch
 // differ by at most one level, then computes each one's coarser_mask by rule 3 (the keys
 // are the whole cover). The result keeps the input order. Fails naming the first
-// offending key(s). Work: about 26 * kMaxLevel set look-ups per key.
+// offending key(s). Work: at most 8 hash look-ups per key and level above it.
 Expected<std::vector<CoverChunk>> CoverOfKeys(const std::vector<ChunkKey>& keys);
 
 }  // namespace cave

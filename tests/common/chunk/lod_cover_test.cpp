@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <ostream>
 #include <set>
 #include <string>
 #include <tuple>
@@ -11,6 +12,12 @@
 #include <gtest/gtest.h>
 
 namespace cave {
+
+// Readable failures (gtest finds this by argument-dependent look-up; internal linkage).
+static void PrintTo(const CoverChunk& c, std::ostream* os) {
+  *os << c.key.ToString() << " mask " << c.coarser_mask;
+}
+
 namespace {
 
 // Default world geometry: 0.5 m voxels, 32-voxel (16 m) chunks.
