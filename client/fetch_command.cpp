@@ -99,7 +99,9 @@ Expected<std::optional<FetchOptions>> ParseOptions(int argc, char** argv, int fi
   const Expected<MeshEncoding> encoding = args.GetEncoding("encoding", MeshEncoding::kMeshopt);
   if (!encoding) return Unexpected(encoding.error());
   o.encoding = *encoding;
-  o.outputs = OutputPathsOf(args);
+  Expected<RegionOutputPaths> outputs = OutputPathsOf(args);
+  if (!outputs) return Unexpected(outputs.error());
+  o.outputs = std::move(*outputs);
   return std::optional<FetchOptions>(std::move(o));
 }
 

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <map>
 #include <optional>
 #include <string>
 #include <thread>
@@ -14,7 +17,10 @@
 #include "client/region_arg.h"
 #include "client/region_generation.h"
 #include "client/region_output.h"
+#include "common/chunk/chunk_codec.h"
 #include "common/chunk/chunk_generator.h"
+#include "common/chunk/coarse_band.h"
+#include "common/chunk/lod_cover.h"
 #include "common/protocol/region_chunks.h"
 #include "common/protocol/world_info.h"
 #include "proto/world_spec_convert.h"
@@ -36,8 +42,29 @@ int Failure(const std::string& message) {
   return 1;
 }
 
+// "1.5,2,3" -> {1.5, 2, 3}; fails naming `flag` on an empty item or one that is not a
+// finite number.
+Expected<std::vector<double>> ParseNumberList(const std::string& text, const char* flag) {
+  std::vector<double> out;
+  size_t begin = 0;
+  while (begin <= text.size()) {
+    const size_t end = std::min(text.find(',', begin), text.size());
+    const std::string item = text.substr(begin, end - begin);
+    char* stop = nullptr;
+    const double v = std::strtod(item.c_str(), &stop);
+    if (item.empty() || stop != item.c_str() + item.size() || !std::isfinite(v))
+      return Unexpected(std::string(flag) + ": '" + item + "' is not a number");
+    out.push_back(v);
+    begin = end + 1;
+  }
+  return out;
+}
+
 struct GenerateOptions {
-  protocol::RegionRequest request;  // a box
+  protocol::RegionRequest request;  // a box (unset with --lod alone: the whole world)
+  bool has_box = false;
+  std::optional<std::vector<double>> lod;  // --lod: where each level starts, metres
+  std::optional<glm::dvec3> focus;         // --focus
   std::string world = "default";
   int threads = 1;
   bool quiet = false;
@@ -52,6 +79,10 @@ Expected<std::optional<GenerateOptions>> ParseOptions(int argc, char** argv, int
   CliArgs args;
   args.AddValue("world", "default | FILE (a WorldSpec in protobuf text format) (default)");
   args.AddValue("threads", "worker threads, 1..256 (hardware concurrency)");
+  args.AddValue("lod",
+                "D1,D2,...: a level-of-detail cover (common/chunk/lod_cover.h): level i "
+                "may start at Di metres from the focus; without --box, the whole world");
+  args.AddValue("focus", "X,Y,Z: the focus of --lod, metres (the world's spawn)");
   AddOutputFlags(&args, "write statistics as JSON");
   args.AddSwitch("quiet", "print nothing but errors");
   args.AddSwitch("help", "show this help");
@@ -67,9 +98,23 @@ Expected<std::optional<GenerateOptions>> ParseOptions(int argc, char** argv, int
         args.Help().c_str());
     return std::optional<GenerateOptions>();
   }
-  if (!split->region) return Unexpected("--box X0 Y0 Z0 X1 Y1 Z1 is required");
   GenerateOptions o;
-  o.request = RequestOf(*split->region, 1);
+  if (auto lod = args.Value("lod")) {
+    Expected<std::vector<double>> d = ParseNumberList(*lod, "--lod");
+    if (!d) return Unexpected(d.error());
+    o.lod = std::move(*d);
+  }
+  if (auto focus = args.Value("focus")) {
+    Expected<std::vector<double>> f = ParseNumberList(*focus, "--focus");
+    if (!f) return Unexpected(f.error());
+    if (f->size() != 3) return Unexpected("--focus takes X,Y,Z");
+    o.focus = glm::dvec3((*f)[0], (*f)[1], (*f)[2]);
+  }
+  if (!split->region && !o.lod) return Unexpected("--box X0 Y0 Z0 X1 Y1 Z1 is required");
+  if (split->region) {
+    o.request = RequestOf(*split->region, 1);
+    o.has_box = true;
+  }
   o.world = args.Value("world").value_or("default");
   const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const Expected<int> threads = args.GetInt("threads", hw);
@@ -77,7 +122,9 @@ Expected<std::optional<GenerateOptions>> ParseOptions(int argc, char** argv, int
   o.threads = *threads;
   if (o.threads < 1 || o.threads > 256) return Unexpected("--threads must be between 1 and 256");
   o.quiet = args.Has("quiet");
-  o.outputs = OutputPathsOf(args);
+  Expected<RegionOutputPaths> outputs = OutputPathsOf(args);
+  if (!outputs) return Unexpected(outputs.error());
+  o.outputs = std::move(*outputs);
   return std::optional<GenerateOptions>(std::move(o));
 }
 
@@ -106,6 +153,35 @@ void AddGenerationStats(const RegionGenerationStats& sums, double chunk_voxels,
   j["cpu_seconds_by_phase"] = phases(total.cpu);
 }
 
+// Per level of a cover: chunks, surface chunks, triangles, and the bytes a server would
+// send (canonical and meshopt-encoded, chunk_codec.h).
+nlohmann::ordered_json LevelStats(const std::vector<GeneratedChunk>& chunks) {
+  struct Level {
+    uint64_t chunks = 0, surface = 0, triangles = 0, raw_bytes = 0, meshopt_bytes = 0;
+  };
+  std::map<int, Level> levels;
+  for (const GeneratedChunk& c : chunks) {
+    Level& l = levels[c.mesh.key.level];
+    ++l.chunks;
+    l.surface += !c.mesh.empty();
+    l.triangles += c.mesh.triangles.size();
+    l.raw_bytes += c.bytes.size();
+    l.meshopt_bytes += EncodeMesh(c.bytes, MeshEncoding::kMeshopt).size();
+  }
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const auto& [level, l] : levels) {
+    out.push_back({{"level", level},
+                   {"chunks", l.chunks},
+                   {"surface_chunks", l.surface},
+                   {"triangles", l.triangles},
+                   {"triangles_per_surface_chunk",
+                    l.surface == 0 ? 0.0 : static_cast<double>(l.triangles) / l.surface},
+                   {"raw_bytes", l.raw_bytes},
+                   {"meshopt_bytes", l.meshopt_bytes}});
+  }
+  return out;
+}
+
 }  // namespace
 
 int RunGenerateCommand(int argc, char** argv, int first) {
@@ -119,20 +195,44 @@ int RunGenerateCommand(int argc, char** argv, int first) {
   const auto startup = std::chrono::steady_clock::now();
   const Expected<World> world = World::Build(*spec);
   if (!world) return Usage(world.error());
+  const int s = world->spec().chunk_size;
   const WorldField field(*world);
   const double startup_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - startup).count();
 
   // The chunks by the server's rule (clipped to the world, common/protocol/region_chunks.h),
-  // welded in key order as `fetch` welds them.
+  // welded in key order as `fetch` welds them; with --lod, the cover of that region (or
+  // of the whole world) by the shared cover rule (common/chunk/lod_cover.h).
   const protocol::WorldInfo info = protocol::DescribeWorld(*world);
-  protocol::RegionChunks region_keys = protocol::ChunksOfRequest(o.request, info, kMaxChunks);
-  if (!region_keys.ok()) return Usage(region_keys.message);
-  std::vector<ChunkKey>& keys = region_keys.keys;
-  std::sort(keys.begin(), keys.end());
+  std::vector<ChunkKey> keys;
+  std::vector<uint32_t> masks;
+  if (o.lod) {
+    if (Status supported = LodSupported(world->spec()); !supported) return Usage(supported.error());
+    const ChunkRange world_range =
+        ChunkRangeOfBox(info.bounds_min, info.bounds_max, info.voxel_size, s);
+    ChunkRange range = world_range;
+    if (o.has_box) {
+      range = Intersect(world_range,
+                        ChunkRangeOfBox(o.request.box_min, o.request.box_max, info.voxel_size, s));
+    }
+    const LodPolicy policy{o.focus.value_or(world->spawn()), *o.lod};
+    Expected<std::vector<CoverChunk>> cover =
+        LodCover(range, policy, info.voxel_size, s, kMaxChunks);
+    if (!cover) return Usage(cover.error());
+    std::sort(cover->begin(), cover->end());
+    for (const CoverChunk& c : *cover) {
+      keys.push_back(c.key);
+      masks.push_back(c.coarser_mask);
+    }
+  } else {
+    protocol::RegionChunks region_keys = protocol::ChunksOfRequest(o.request, info, kMaxChunks);
+    if (!region_keys.ok()) return Usage(region_keys.message);
+    keys = std::move(region_keys.keys);
+    std::sort(keys.begin(), keys.end());
+  }
 
   const auto start = std::chrono::steady_clock::now();
-  const GeneratedRegion generated = GenerateRegion(field, keys, o.threads, !o.quiet);
+  const GeneratedRegion generated = GenerateRegion(field, keys, masks, o.threads, !o.quiet);
   std::vector<RegionChunk> chunks;
   for (const GeneratedChunk& c : generated.chunks) chunks.push_back({&c.mesh, c.hash});
   const AssembledRegion region = AssembleRegion(chunks, info.voxel_size);
@@ -140,7 +240,6 @@ int RunGenerateCommand(int argc, char** argv, int first) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const RegionGenerationStats sums = SumGenerationStats(generated.chunks);
   // Chunk voxels only: the halo is shared work and would double count.
-  const int s = world->spec().chunk_size;
   const double chunk_voxels = std::max(1.0, static_cast<double>(keys.size()) * s * s * s);
   if (!o.quiet) {
     std::printf(
@@ -155,6 +254,17 @@ int RunGenerateCommand(int argc, char** argv, int first) {
         static_cast<unsigned long long>(sums.total.stone_pass.components_counted),
         static_cast<unsigned long long>(sums.total.air_pass.components_counted),
         ValidationSummary(region.report).c_str());
+  }
+  const nlohmann::ordered_json levels =
+      o.lod ? LevelStats(generated.chunks) : nlohmann::ordered_json();
+  if (!o.quiet && o.lod) {
+    for (const auto& l : levels) {
+      std::printf("  level %d: %llu chunks (%llu with surface), %llu triangles, %.2f MB meshopt\n",
+                  l["level"].get<int>(), l["chunks"].get<unsigned long long>(),
+                  l["surface_chunks"].get<unsigned long long>(),
+                  l["triangles"].get<unsigned long long>(),
+                  static_cast<double>(l["meshopt_bytes"].get<uint64_t>()) / 1e6);
+    }
   }
   int status = region.report.seamless() ? 0 : 1;
   if (Status written = WriteRegionFiles(region, o.outputs, InsideOf(o.request)); !written) {
@@ -174,6 +284,10 @@ int RunGenerateCommand(int argc, char** argv, int first) {
     // Generation only (no start-up, validation or welding), wall time over all threads.
     j["ns_per_voxel"] = 1e9 * generated.seconds / chunk_voxels;
     AddGenerationStats(sums, chunk_voxels, &j);
+    if (o.lod) {
+      j["lod_level_start"] = *o.lod;
+      j["levels"] = levels;
+    }
     AddRegionStats(region, &j);
     if (Status written = WriteJsonFile(*o.outputs.stats, j); !written)
       status = Failure(written.error());

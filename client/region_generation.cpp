@@ -11,10 +11,12 @@
 namespace cave {
 
 GeneratedRegion GenerateRegion(const WorldField& field, const std::vector<ChunkKey>& keys,
-                               int threads, bool progress) {
+                               const std::vector<uint32_t>& coarser_masks, int threads,
+                               bool progress) {
   assert(threads >= 1);
   const auto start = std::chrono::steady_clock::now();
   GeneratedRegion out;
+  assert(coarser_masks.empty() || coarser_masks.size() == keys.size());
   out.chunks.resize(keys.size());
   std::atomic<size_t> next{0}, done{0};
   std::mutex finish_mutex;
@@ -23,7 +25,7 @@ GeneratedRegion GenerateRegion(const WorldField& field, const std::vector<ChunkK
   for (int t = 0; t < threads; ++t) {
     pool.emplace_back([&] {
       for (size_t i = next++; i < keys.size(); i = next++) {
-        out.chunks[i] = GenerateChunk(field, keys[i]);
+        out.chunks[i] = GenerateChunk(field, keys[i], coarser_masks.empty() ? 0 : coarser_masks[i]);
         ++done;
       }
       const auto now = std::chrono::steady_clock::now();

@@ -20,10 +20,12 @@ struct GeneratedRegion {
   double seconds = 0;
 };
 
-// Generates `keys` on `threads` (>= 1, asserted) threads; `progress`: a line on stderr
-// redrawn every 200 ms.
+// Generates `keys` on `threads` (>= 1, asserted) threads, each key with its coarser mask
+// from `coarser_masks` (coarse_band.h; empty: all 0, else one per key, asserted);
+// `progress`: a line on stderr redrawn every 200 ms.
 GeneratedRegion GenerateRegion(const WorldField& field, const std::vector<ChunkKey>& keys,
-                               int threads, bool progress);
+                               const std::vector<uint32_t>& coarser_masks, int threads,
+                               bool progress);
 
 // The sums over `chunks` of the figures --stats reports (classification counts, components
 // flipped, wall and CPU seconds per phase), and each surface chunk's CPU milliseconds.

@@ -18,11 +18,27 @@ std::string HashHex(uint64_t hash) {
 void AddOutputFlags(CliArgs* args, const std::string& stats_help) {
   args->AddValue("out", "write the welded mesh: PLY, or OBJ if FILE ends in .obj");
   args->AddValue("png", "render the welded region to a PNG file");
+  args->AddValue("view",
+                 "the --png viewpoint: inside (from the cave's air) | above (from outside "
+                 "and above, every cave in view) | cutaway (the same, the near half cut "
+                 "away in a block of rock) (inside)");
   args->AddValue("stats", stats_help);
 }
 
-RegionOutputPaths OutputPathsOf(const CliArgs& args) {
-  return {args.Value("out"), args.Value("png"), args.Value("stats")};
+Expected<RegionOutputPaths> OutputPathsOf(const CliArgs& args) {
+  RegionOutputPaths paths;
+  paths.mesh = args.Value("out");
+  paths.png = args.Value("png");
+  paths.stats = args.Value("stats");
+  const std::string view = args.Value("view").value_or("inside");
+  if (view == "above") {
+    paths.view = RegionOutputPaths::View::kAbove;
+  } else if (view == "cutaway") {
+    paths.view = RegionOutputPaths::View::kCutaway;
+  } else if (view != "inside") {
+    return Unexpected("--view must be inside, above or cutaway, got '" + view + "'");
+  }
+  return paths;
 }
 
 AssembledRegion AssembleRegion(const std::vector<RegionChunk>& chunks, double voxel_size) {
@@ -33,8 +49,9 @@ AssembledRegion AssembleRegion(const std::vector<RegionChunk>& chunks, double vo
     meshes.push_back(c.mesh);
     out.chunks_with_surface += !c.mesh->empty();
     const ChunkKey& k = c.mesh->key;
-    out.chunk_hashes[std::to_string(k.x) + "," + std::to_string(k.y) + "," + std::to_string(k.z)] =
-        HashHex(c.hash);
+    std::string name = std::to_string(k.x) + "," + std::to_string(k.y) + "," + std::to_string(k.z);
+    if (k.level != 0) name += "@" + std::to_string(k.level);
+    out.chunk_hashes[name] = HashHex(c.hash);
   }
   out.report = ValidateRegion(meshes, voxel_size);
   out.welded = WeldChunks(meshes, voxel_size);
@@ -77,7 +94,12 @@ Status WriteRegionFiles(const AssembledRegion& region, const RegionOutputPaths& 
     if (Status written = WriteMesh(mesh, *paths.mesh); !written) failures += written.error() + "\n";
   }
   if (paths.png) {
-    const Status written = WritePng(RenderMesh(mesh, RegionViewOptions(mesh, inside)), *paths.png);
+    RenderOptions view = RegionViewOptions(mesh, inside);
+    if (paths.view != RegionOutputPaths::View::kInside) {
+      view.camera = CutawayCamera(mesh);
+      view.cutaway = paths.view == RegionOutputPaths::View::kCutaway;
+    }
+    const Status written = WritePng(RenderMesh(mesh, view), *paths.png);
     if (!written) failures += written.error() + "\n";
   }
   if (failures.empty()) return OkStatus();

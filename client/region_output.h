@@ -31,7 +31,8 @@ struct AssembledRegion {
   WeldedRegion welded;
   RegionReport report;
   uint64_t chunks_with_surface = 0;
-  nlohmann::ordered_json chunk_hashes = nlohmann::ordered_json::object();  // "x,y,z": hex
+  // "x,y,z": hex ("x,y,z@l" for a level-l chunk, l > 0)
+  nlohmann::ordered_json chunk_hashes = nlohmann::ordered_json::object();
 };
 
 // Welds and validates `chunks`, which must be in ascending key order with distinct keys
@@ -48,15 +49,17 @@ void AddRegionStats(const AssembledRegion& region, nlohmann::ordered_json* stats
 
 // Where the outputs go; an unset path is not written.
 struct RegionOutputPaths {
-  std::optional<std::string> mesh;   // PLY, or OBJ if it ends in .obj (WriteMesh)
-  std::optional<std::string> png;    // a picture from inside, around `inside`
+  std::optional<std::string> mesh;  // PLY, or OBJ if it ends in .obj (WriteMesh)
+  std::optional<std::string> png;   // a picture from inside, around `inside`, or from
+  // outside and above (CutawayCamera's viewpoint), with or without the cut-away block
+  enum class View { kInside, kAbove, kCutaway } view = View::kInside;
   std::optional<std::string> stats;  // JSON (WriteJsonFile)
 };
 
-// Declares --out, --png and --stats (described by `stats_help`) on `args`, and reads them
-// back once parsed.
+// Declares --out, --png, --view and --stats (described by `stats_help`) on `args`, and
+// reads them back once parsed (failing on a --view other than inside, above, cutaway).
 void AddOutputFlags(CliArgs* args, const std::string& stats_help);
-RegionOutputPaths OutputPathsOf(const CliArgs& args);
+Expected<RegionOutputPaths> OutputPathsOf(const CliArgs& args);
 
 // Writes the mesh and the picture of `region`. Tries both; fails with the reasons of
 // those that could not be written, one per line.
