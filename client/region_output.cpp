@@ -95,9 +95,12 @@ Status WriteRegionFiles(const AssembledRegion& region, const RegionOutputPaths& 
   }
   if (paths.png) {
     RenderOptions view = RegionViewOptions(mesh, inside);
-    if (paths.view != RegionOutputPaths::View::kInside) {
+    if (paths.view == RegionOutputPaths::View::kAbove) {
+      view.camera = OverviewCamera(mesh);
+      view.cutaway = false;
+    } else if (paths.view == RegionOutputPaths::View::kCutaway) {
       view.camera = CutawayCamera(mesh);
-      view.cutaway = paths.view == RegionOutputPaths::View::kCutaway;
+      view.cutaway = true;
     }
     const Status written = WritePng(RenderMesh(mesh, view), *paths.png);
     if (!written) failures += written.error() + "\n";

@@ -55,6 +55,10 @@ struct Camera {
 // view. An empty mesh is treated as the unit cube at the origin.
 Camera CutawayCamera(const Mesh& mesh);
 
+// The same viewpoint framing the mesh's bounding box itself, for a view of everything
+// with cutaway = false (the caves seen from outside, through the rock).
+Camera OverviewCamera(const Mesh& mesh);
+
 // At `eye` looking along `look_dir` (any length > 0) with a wide 85 degree view; up is
 // +y unless the view is nearly vertical, then +z. The target is one unit ahead; use it
 // with cutaway = false.

@@ -112,29 +112,45 @@ using render::FirstHit;
 using render::MakeCut;
 using render::TanHalfFov;
 
-Camera CutawayCamera(const Mesh& mesh) {
-  glm::dvec3 lo, hi;
-  Bounds(mesh, &lo, &hi);
+namespace {
+
+// A 45 degree camera looking along -back at the box [lo, hi] from the nearest distance at
+// which every corner of the box is inside the vertical field of view (and so the
+// horizontal one of any image at least as wide as high).
+Camera FrameBox(const glm::dvec3& lo, const glm::dvec3& hi, const glm::dvec3& back) {
   Camera camera;
   camera.fov_degrees = 45.0;
-  // 22 degrees to the right of +z and 35 above: +z stays the axis nearest the eye, so
-  // the cut is the plane z = centre, seen at an angle, and three faces of the block show.
-  const glm::dvec3 back = glm::normalize(glm::dvec3(0.527, 0.574, 0.627));
-  const Cut cut = MakeCut(lo, hi, back);
-  camera.target = (cut.block_lo + cut.block_hi) / 2.0;
+  camera.target = (lo + hi) / 2.0;
   const glm::dvec3 right = glm::normalize(glm::cross(-back, camera.up));
   const glm::dvec3 up = glm::cross(right, -back);
-  // Nearest distance at which every corner of the block is inside the vertical field
-  // of view (and so the horizontal one of any image at least as wide as high).
   const double tan_half = TanHalfFov(camera);
   double distance = 1e-6;
   for (int corner = 0; corner < 8; ++corner) {
-    const glm::dvec3 c = Corner(cut.block_lo, cut.block_hi, corner) - camera.target;
+    const glm::dvec3 c = Corner(lo, hi, corner) - camera.target;
     const double off_axis = std::max(std::fabs(glm::dot(c, right)), std::fabs(glm::dot(c, up)));
     distance = std::max(distance, glm::dot(c, back) + off_axis / tan_half);
   }
   camera.eye = camera.target + back * (1.02 * distance);
   return camera;
+}
+
+// 22 degrees to the right of +z and 35 above: +z stays the axis nearest the eye, so the
+// cut is the plane z = centre, seen at an angle, and three faces of the block show.
+const glm::dvec3 kCutawayBack = glm::normalize(glm::dvec3(0.527, 0.574, 0.627));
+
+}  // namespace
+
+Camera CutawayCamera(const Mesh& mesh) {
+  glm::dvec3 lo, hi;
+  Bounds(mesh, &lo, &hi);
+  const Cut cut = MakeCut(lo, hi, kCutawayBack);
+  return FrameBox(cut.block_lo, cut.block_hi, kCutawayBack);
+}
+
+Camera OverviewCamera(const Mesh& mesh) {
+  glm::dvec3 lo, hi;
+  Bounds(mesh, &lo, &hi);
+  return FrameBox(lo, hi, kCutawayBack);
 }
 
 Camera InsideCamera(const glm::dvec3& eye, const glm::dvec3& look_dir) {
