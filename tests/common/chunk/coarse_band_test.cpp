@@ -11,6 +11,8 @@
 #include "common/chunk/chunk_encoding.h"
 #include "common/chunk/chunk_generator.h"
 #include "common/chunk/chunk_weld.h"
+#include "common/chunk/lod_cover.h"
+#include "common/chunk/region.h"
 #include "tests/common/chunk/test_worlds.h"
 
 namespace cave {
@@ -163,6 +165,51 @@ TEST(CoarseBandTest, BytesDoNotDependOnOrderOrThread) {
   const WorldField fresh(world);
   for (const auto& [key, c] : forward)
     EXPECT_EQ(GenerateChunk(fresh, key, masks.at(key)).bytes, c.bytes) << key.ToString();
+}
+
+// A viewer walking through the world: after each move it asks for the new cover, keeps
+// the chunks it holds whose (key, level, mask) is still in it, fetches the rest, and the
+// set it then holds (old and new chunks together) must weld without a crack.
+TEST(CoarseBandTest, CoversAfterASequenceOfMovesAreSeamless) {
+  for (uint64_t seed : {5u, 9u}) {
+    const World world = MustBuild(TwoChamberSpec(seed));
+    const WorldField field(world);
+    const double vs = world.spec().voxel_size;
+    const int s = world.spec().chunk_size;
+    const ChunkRange range = ChunkRangeOfBox(glm::dvec3(0.0), glm::dvec3(63.9), vs, s);
+    std::map<std::pair<ChunkKey, uint32_t>, GeneratedChunk> held;
+    size_t kept = 0, fetched = 0;
+    for (int step = 0; step < 5; ++step) {
+      const LodPolicy policy{glm::dvec3(4.0 + 6.0 * step, 5.0, 8.0), {4.0, 8.0}};
+      Expected<std::vector<CoverChunk>> cover = LodCover(range, policy, vs, s, 4096);
+      ASSERT_TRUE(cover.has_value()) << cover.error();
+      std::map<std::pair<ChunkKey, uint32_t>, GeneratedChunk> next;
+      for (const CoverChunk& c : *cover) {
+        const auto id = std::make_pair(c.key, c.coarser_mask);
+        auto it = held.find(id);
+        if (it != held.end()) {
+          next[id] = std::move(it->second);
+          ++kept;
+        } else {
+          next[id] = GenerateChunk(field, c.key, c.coarser_mask);
+          ++fetched;
+        }
+      }
+      held = std::move(next);
+      std::vector<const ChunkMesh*> meshes;
+      std::set<int> levels;
+      for (const auto& [id, c] : held) {
+        meshes.push_back(&c.mesh);
+        levels.insert(id.first.level);
+      }
+      SCOPED_TRACE(::testing::Message() << "seed " << seed << " step " << step);
+      EXPECT_EQ(levels.size(), 3u);
+      const RegionReport r = ValidateRegion(meshes, vs);
+      EXPECT_TRUE(r.seamless()) << r.interior_open_edges << " cracks";
+    }
+    EXPECT_GT(kept, 0u);              // moves reuse most chunks...
+    EXPECT_GT(fetched, held.size());  // ...and change some
+  }
 }
 
 TEST(CoarseBandTest, EncodingCarriesTheLevel) {
