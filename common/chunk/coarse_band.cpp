@@ -24,12 +24,12 @@ void SetRun(uint64_t* row, int lo, int hi) {
 // The 32 bits of a row starting at bit `start` (which may be negative or run past the
 // row: bits outside it read 0).
 uint64_t Bits32(const uint64_t* row, int words, int start) {
-  uint64_t out = 0;
-  for (int i = 0; i < 32; ++i) {
-    const int x = start + i;
-    if (x >= 0 && (x >> 6) < words) out |= ((row[x >> 6] >> (x & 63)) & 1) << i;
-  }
-  return out;
+  if (start <= -32 || start >= 64 * words) return 0;
+  if (start < 0) return (row[0] << -start) & 0xffffffffull;
+  const int w = start >> 6, shift = start & 63;
+  uint64_t bits = row[w] >> shift;
+  if (shift > 32 && w + 1 < words) bits |= row[w + 1] << (64 - shift);
+  return bits & 0xffffffffull;
 }
 
 // Bit i of v becomes bits 2i and 2i + 1 (the coarser voxel's two finer ones along x).
