@@ -267,7 +267,9 @@ int RunGenerateCommand(int argc, char** argv, int first) {
     }
   }
   int status = region.report.seamless() ? 0 : 1;
-  if (Status written = WriteRegionFiles(region, o.outputs, InsideOf(o.request)); !written) {
+  // A cover's picture is taken from its focus (the spawn unless --focus says otherwise).
+  const glm::dvec3 inside = o.lod ? o.focus.value_or(world->spawn()) : InsideOf(o.request);
+  if (Status written = WriteRegionFiles(region, o.outputs, inside); !written) {
     status = Failure(written.error());
   }
   if (o.outputs.stats) {
