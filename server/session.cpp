@@ -275,6 +275,18 @@ void Session::Decode() {
     const Ws status = NextFrame(&payload, &why, &announced);
     if (status == Ws::kNeedMore) break;
     if (status == Ws::kControl) continue;
+    if (status == Ws::kPing) {
+      // Answered in order with the messages, after whatever is queued; reading stops
+      // while the send queue is over its cap, so a ping flood is bounded like requests.
+      if (!closing_ && !send_shut_) {
+        Frame pong{std::string(), nullptr};
+        AppendWebSocketFrame(kWebSocketPong, payload, &pong.head);
+        queued_bytes_ += pong.size();
+        queue_.push_back(std::move(pong));
+        if (!writing_) Write();
+      }
+      continue;
+    }
     if (status == Ws::kClose) {
       OnPeerClose();
       break;

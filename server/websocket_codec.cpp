@@ -93,6 +93,11 @@ WebSocketDecoder::Status WebSocketDecoder::Next(std::string* payload) {
   Status status = Status::kFrame;
   if (opcode == kWebSocketClose) {
     status = Status::kClose;
+  } else if (opcode == kWebSocketPing) {
+    // Its application data, unmasked: the pong must echo it (RFC 6455, 5.5.2).
+    status = Status::kPing;
+    payload->assign(buffer_, start, static_cast<size_t>(length));
+    for (size_t i = 0; i < payload->size(); ++i) (*payload)[i] ^= buffer_[key + (i & 3)];
   } else if (control) {
     status = Status::kControl;
   } else if (length == 0) {

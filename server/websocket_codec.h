@@ -14,7 +14,9 @@
 //  - kEmpty: a binary frame with no payload (not fatal for the decoder; the session
 //    treats it as fatal, as for TCP);
 //  - kClose: a close frame (its payload is dropped);
-//  - kControl: a ping or a pong, read and dropped (the protocol has its own Ping).
+//  - kPing: a ping, its payload (at most 125 bytes) unmasked in *payload: the session
+//    answers with a pong carrying it (RFC 6455, 5.5.2);
+//  - kControl: a pong, read and dropped (the protocol has its own Ping).
 //
 // Thread safety: a decoder belongs to one connection; not for concurrent use. The free
 // functions are pure.
@@ -45,12 +47,12 @@ std::string WebSocketCloseFrame();
 
 class WebSocketDecoder {
  public:
-  enum class Status { kNeedMore, kFrame, kTooLarge, kBadFrame, kEmpty, kClose, kControl };
+  enum class Status { kNeedMore, kFrame, kTooLarge, kBadFrame, kEmpty, kClose, kPing, kControl };
 
   explicit WebSocketDecoder(size_t max_frame_bytes) : max_(max_frame_bytes) {}
 
   void Feed(const char* data, size_t size) { buffer_.append(data, size); }
-  // Extracts the next frame (kFrame: its payload in *payload).
+  // Extracts the next frame (kFrame and kPing: its payload in *payload).
   Status Next(std::string* payload);
 
   size_t buffered() const { return buffer_.size() - pos_; }

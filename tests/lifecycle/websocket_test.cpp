@@ -15,6 +15,7 @@
 #include <chrono>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -121,6 +122,7 @@ class RawWebSocket {
             return false;
           }
           if ((first & 0x0f) == 0x2) return out->ParseFromString(payload);
+          if ((first & 0x0f) == 0xa) pongs_.push_back(payload);
           continue;  // ping or pong
         }
       }
@@ -130,6 +132,9 @@ class RawWebSocket {
       }
     }
   }
+
+  // The payloads of the pongs Receive() has passed over, in order.
+  const std::vector<std::string>& pongs() const { return pongs_; }
 
   // Reads until EOF or `timeout`; true at EOF.
   bool WaitForEof(milliseconds timeout) {
@@ -160,6 +165,7 @@ class RawWebSocket {
   int fd_ = -1;
   std::string buffer_;
   bool eof_ = false;
+  std::vector<std::string> pongs_;
 };
 
 // The fatal Error the server sends before closing, or a failure naming what came.
@@ -218,6 +224,22 @@ TEST_F(WebSocketLifecycleTest, AHugeFrameHeaderIsFrameTooLargeWithoutBufferingTh
   EXPECT_LT(rss_after, rss_before + (64u << 20)) << rss_before << " -> " << rss_after;
   const ServerProcess::Stopped stopped = server_.Stop();
   EXPECT_EQ(stopped.exit_code, 0);
+}
+
+// A WebSocket ping is answered with a pong echoing its data (RFC 6455, 5.5.2), in order
+// with the messages: it comes before the answer to a protocol Ping sent after it.
+TEST_F(WebSocketLifecycleTest, APingIsAnsweredWithAPongCarryingItsData) {
+  Start();
+  RawWebSocket ws;
+  ASSERT_NO_FATAL_FAILURE(OpenHello(&ws));
+  ASSERT_TRUE(ws.SendBytes(RawWebSocket::Frame("are you there", 0x89) +
+                           RawWebSocket::Frame(PingMessage(77))));
+  pb::ServerMessage m;
+  bool closed = false;
+  ASSERT_TRUE(ws.Receive(&m, &closed));
+  ASSERT_TRUE(m.has_pong()) << m.ShortDebugString();
+  ASSERT_EQ(ws.pongs().size(), 1u);
+  EXPECT_EQ(ws.pongs()[0], "are you there");
 }
 
 TEST_F(WebSocketLifecycleTest, HalfAFrameThenSilenceIsTimeoutWithinTheIdleTimeout) {

@@ -99,7 +99,8 @@ TEST(WebSocketCodecTest, ControlAndEmptyFramesAreReported) {
   WebSocketDecoder d(1024);
   d.Feed(bytes.data(), bytes.size());
   std::string payload;
-  EXPECT_EQ(d.Next(&payload), Status::kControl);
+  EXPECT_EQ(d.Next(&payload), Status::kPing);
+  EXPECT_EQ(payload, "ping");  // unmasked, for the pong
   EXPECT_EQ(d.Next(&payload), Status::kControl);
   EXPECT_EQ(d.Next(&payload), Status::kEmpty);
   EXPECT_EQ(d.Next(&payload), Status::kClose);
