@@ -123,7 +123,8 @@ const WorldField& WorldField::AtLevel(int level) const {
 bool WorldField::EvaluateVoxel(const glm::ivec3& v, const std::vector<uint32_t>& candidates,
                                ClassifyStats* stats) const {
   ++stats->voxel_samples;
-  const glm::dvec3 p = (glm::dvec3(v) + 0.5) * voxel_size_;
+  const glm::dvec3 lattice = glm::dvec3(v) + 0.5;
+  const glm::dvec3 p = lattice * voxel_size_;
   double t = 1.0;
   for (uint32_t i : candidates) {
     const WorldPrimitive& prim = world_.primitives()[i];
@@ -134,7 +135,24 @@ bool WorldField::EvaluateVoxel(const glm::ivec3& v, const std::vector<uint32_t>&
   if (Bias(t, world_.spec().bias) > noise_.Sample(p)) return true;
   // Fig. 5.4: air by the original rule may still belong to a formation. Fields work in
   // voxel-lattice units.
-  const glm::dvec3 lattice = glm::dvec3(v) + 0.5;
+  for (uint32_t i : candidates) {
+    const SpeleothemField* f = world_.Speleothems(i);
+    if (f != nullptr && f->IsStone(lattice)) return true;
+  }
+  return false;
+}
+
+bool WorldField::EvaluatePoint(const glm::dvec3& lattice,
+                               const std::vector<uint32_t>& candidates) const {
+  // EvaluateVoxel's expressions with lattice in place of v + 0.5 (keep the two alike).
+  const glm::dvec3 p = lattice * voxel_size_;
+  double t = 1.0;
+  for (uint32_t i : candidates) {
+    const WorldPrimitive& prim = world_.primitives()[i];
+    t = std::min(t, Remap(NormalisedDistance(prim.shape, p), prim.core));
+  }
+  if (t >= 1.0) return true;
+  if (Bias(t, world_.spec().bias) > noise_.Sample(p)) return true;
   for (uint32_t i : candidates) {
     const SpeleothemField* f = world_.Speleothems(i);
     if (f != nullptr && f->IsStone(lattice)) return true;
@@ -147,6 +165,21 @@ bool WorldField::IsStone(const glm::ivec3& voxel) const {
   world_.PrimitivesNear(VoxelBoxMetres(voxel, glm::ivec3(1), voxel_size_), &candidates);
   ClassifyStats unused;
   return EvaluateVoxel(voxel, candidates, &unused);
+}
+
+bool WorldField::IsStoneAtLattice(const glm::dvec3& lattice,
+                                  std::vector<uint32_t>* candidates) const {
+  glm::ivec3 voxel;
+  for (int a = 0; a < 3; ++a) {
+    const double f = std::floor(lattice[a]);
+    if (!(std::abs(f) < 2147483647.0)) return true;  // also NaN
+    voxel[a] = static_cast<int>(f);
+  }
+  std::vector<uint32_t> local;
+  if (candidates == nullptr) candidates = &local;
+  candidates->clear();
+  world_.PrimitivesNear(VoxelBoxMetres(voxel, glm::ivec3(1), voxel_size_), candidates);
+  return EvaluatePoint(lattice, *candidates);
 }
 
 void WorldField::EvaluateVoxels(const glm::ivec3& lo, size_t cand_begin, size_t cand_end,

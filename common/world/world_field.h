@@ -85,6 +85,19 @@ class WorldField {
   // The raw material (before cleanup) of one voxel; true for stone.
   bool IsStone(const glm::ivec3& voxel) const;
 
+  // The raw material at an arbitrary point, given in this level's lattice units (world
+  // metres = lattice * voxel_size()): the rule of a voxel centre applied at that point,
+  // with the primitives near the voxel holding it (floor(lattice)). At a voxel centre,
+  // lattice = v + 0.5, it is IsStone(v) bit for bit: the same expressions on the same
+  // doubles. The speleothem fields see `lattice` as IsStone hands them a voxel centre.
+  // Non-finite points and points outside the int32 voxel range are stone (the outside
+  // of the world). `candidates` (optional, contents meaningless between calls) lends its
+  // storage for the primitives near the point, so that a caller asking for many points
+  // does not allocate per point. Thread-safe.
+  bool IsStoneAtLattice(const glm::dvec3& lattice,
+                        std::vector<uint32_t>* candidates = nullptr) const;
+  double voxel_size() const { return voxel_size_; }
+
   // Classifies the voxel box [lo, lo + size) into *grid (resized to size, storage
   // reused; grid voxel (0, 0, 0) is world voxel lo), from cached bricks where it can.
   // Adds to *stats if given (classified_voxels: the voxels of the bricks this call
@@ -103,6 +116,8 @@ class WorldField {
   struct BrickWork;
   bool EvaluateVoxel(const glm::ivec3& v, const std::vector<uint32_t>& candidates,
                      ClassifyStats* stats) const;
+  // EvaluateVoxel's rule at lattice point `lattice` (metres lattice * voxel_size_).
+  bool EvaluatePoint(const glm::dvec3& lattice, const std::vector<uint32_t>& candidates) const;
   void ClassifyBlock(const glm::ivec3& lo, int size, size_t cand_begin, size_t cand_end,
                      BrickWork* work) const;
   void EvaluateVoxels(const glm::ivec3& lo, size_t cand_begin, size_t cand_end,

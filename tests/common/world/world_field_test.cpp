@@ -1,7 +1,9 @@
 #include "common/world/world_field.h"
 
+#include <cmath>
 #include <map>
 #include <tuple>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -35,6 +37,34 @@ TEST(WorldField, BlockDecisionsAgreeWithThePerVoxelRule) {
     EXPECT_EQ(differences, 0u) << "trial " << trial;
     EXPECT_EQ(stats.voxels, static_cast<uint64_t>(size.x) * size.y * size.z);
   }
+}
+
+// The point rule at a voxel centre is the voxel rule, bit for bit, at level 0 and at a
+// coarser level (whose speleothems and cores the same boxes cross); off the lattice it
+// is still defined, and non-finite points are the outside (stone).
+TEST(WorldField, PointRuleAtVoxelCentresIsTheVoxelRule) {
+  const World world = MustBuild(TwoChamberSpec());
+  const WorldField field(world);
+  for (int level : {0, 1}) {
+    const WorldField& f = field.AtLevel(level);
+    const glm::ivec3 lo = glm::ivec3(-6, -6, -6) >> level, hi = glm::ivec3(50, 30, 36) >> level;
+    size_t differences = 0, stone = 0, total = 0;
+    std::vector<uint32_t> scratch;
+    for (int z = lo.z; z < hi.z; ++z)
+      for (int y = lo.y; y < hi.y; ++y)
+        for (int x = lo.x; x < hi.x; ++x) {
+          const glm::ivec3 v(x, y, z);
+          const bool s = f.IsStone(v);
+          differences += f.IsStoneAtLattice(glm::dvec3(v) + 0.5, &scratch) != s;
+          stone += s;
+          ++total;
+        }
+    EXPECT_EQ(differences, 0u) << "level " << level;
+    EXPECT_GT(stone, total / 10) << "level " << level;
+    EXPECT_LT(stone, total - total / 50) << "level " << level;
+  }
+  EXPECT_TRUE(field.IsStoneAtLattice(glm::dvec3(std::nan(""), 0.0, 0.0)));
+  EXPECT_TRUE(field.IsStoneAtLattice(glm::dvec3(0.0, 1e300, 0.0)));
 }
 
 TEST(WorldField, RockAndChamberCoresCostNoNoise) {
