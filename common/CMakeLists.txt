@@ -93,6 +93,7 @@ cave_common_library(chunk
   chunk/coarse_band.cpp
   chunk/component_cleanup.cpp
   chunk/lod_cover.cpp
+  chunk/surface_projection.cpp
   chunk/region.cpp)
 target_include_directories(cave_chunk PRIVATE ${XXHASH_INCLUDE_DIR} ${ZSTD_INCLUDE_DIR})
 target_link_libraries(cave_chunk PRIVATE ${XXHASH_LIBRARY} meshoptimizer::meshoptimizer

@@ -192,6 +192,7 @@ Expected<WorldSpec> WorldSpecFromProto(const pb::WorldSpec& p) {
   if (p.has_cleanup_extent()) s.cleanup_extent = p.cleanup_extent();
   if (p.has_smooth_iterations()) s.smooth_iterations = p.smooth_iterations();
   if (p.has_lambda()) s.lambda = p.lambda();
+  if (p.has_surface_projection()) s.surface_projection = p.surface_projection();
   if (p.has_speleothems()) {
     const pb::Speleothems& sp = p.speleothems();
     SpeleothemParams params;
@@ -243,6 +244,7 @@ pb::WorldSpec WorldSpecToProto(const WorldSpec& s) {
   p.set_cleanup_extent(s.cleanup_extent);
   p.set_smooth_iterations(s.smooth_iterations);
   p.set_lambda(s.lambda);
+  p.set_surface_projection(s.surface_projection);
   if (s.speleothems) {
     pb::Speleothems* sp = p.mutable_speleothems();
     for (const SpeleothemFamily& f : s.speleothems->families) {

@@ -179,7 +179,8 @@ namespace {
 // of a mixed-level cover next to a coarser one have it).
 void AddBandMarginFaces(const VoxelGrid& window, const glm::ivec3& origin,
                         const glm::ivec3& chunk_lo, int size, int margin, const VoxelGrid& band,
-                        std::vector<BoundaryFace>* faces) {
+                        bool deep, std::vector<BoundaryFace>* faces) {
+  const int fine_shell = deep ? 2 * margin : margin;
   const glm::ivec3 clo = chunk_lo - origin, chi = clo + size;
   const glm::ivec3 lo = clo - 2 * margin, hi = chi + 2 * margin;
   assert(lo.x >= 1 && lo.y >= 1 && lo.z >= 1 && hi.x < window.nx() && hi.y < window.ny() &&
@@ -193,7 +194,7 @@ void AddBandMarginFaces(const VoxelGrid& window, const glm::ivec3& origin,
         const int distance = std::max({out.x, out.y, out.z});
         if (distance <= 0) continue;  // the chunk's own voxel
         const bool p_band = band.Get(x, y, z);
-        if (distance > margin && !p_band) continue;
+        if (distance > fine_shell && !p_band) continue;
         const glm::ivec3 vl = p + origin;  // lattice
         for (int axis = 0; axis < 3; ++axis) {
           const int u = (axis + 1) % 3, v = (axis + 2) % 3;
@@ -223,9 +224,9 @@ void AddBandMarginFaces(const VoxelGrid& window, const glm::ivec3& origin,
 
 void AddMarginFaces(const VoxelGrid& window, const glm::ivec3& origin, const glm::ivec3& chunk_lo,
                     int size, int margin, std::vector<BoundaryFace>* faces,
-                    const VoxelGrid* coarse_band) {
+                    const VoxelGrid* coarse_band, bool deep) {
   if (coarse_band != nullptr) {
-    AddBandMarginFaces(window, origin, chunk_lo, size, margin, *coarse_band, faces);
+    AddBandMarginFaces(window, origin, chunk_lo, size, margin, *coarse_band, deep, faces);
     return;
   }
   const glm::ivec3 lo = chunk_lo - margin - origin, hi = chunk_lo + size + margin - origin;

@@ -55,9 +55,12 @@ void ChunkOwnFaces(const VoxelGrid& window, const glm::ivec3& origin, const glm:
 // With `coarse_band` (chunk_lo even), the shell also takes the band's voxels out to
 // 2 * margin from the chunk (the coarser chunks' finest band, counted in their voxels),
 // and a face between two band voxels is their whole 2 x 2 face, emitted once; the window
-// must then hold the chunk grown by 2 * margin + 1.
+// must then hold the chunk grown by 2 * margin + 1. With `deep` (and a coarse band) the
+// voxels outside the band are taken out to 2 * margin as well: the rings of a band
+// vertex, counted in coarse voxels, can leave the band and reach that far (the
+// neighbouring chunk, which has the same band, keeps its finest leaves that deep too).
 void AddMarginFaces(const VoxelGrid& window, const glm::ivec3& origin, const glm::ivec3& chunk_lo,
                     int size, int margin, std::vector<BoundaryFace>* faces,
-                    const VoxelGrid* coarse_band = nullptr);
+                    const VoxelGrid* coarse_band = nullptr, bool deep = false);
 
 }  // namespace cave

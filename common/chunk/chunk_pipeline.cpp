@@ -11,6 +11,7 @@
 #include "common/chunk/chunk_encoding.h"
 #include "common/chunk/chunk_faces.h"
 #include "common/chunk/coarse_band.h"
+#include "common/chunk/surface_projection.h"
 #include "common/surface/boundary_mesh.h"
 #include "common/surface/laplacian_smoothing.h"
 #include "common/surface/occupancy.h"
@@ -58,6 +59,8 @@ void ChunkPipeline::Bind(const WorldField& field) {
   field_ = &field;
   size_ = field.world().spec().chunk_size;
   margin_ = field.world().spec().smooth_iterations + 2;
+  band_width_ = CoarseBandWidth(field.world().spec());
+  projection_ = field.world().spec().surface_projection;
   halo_ = field.world().spec().cleanup_extent;
 }
 
@@ -112,7 +115,7 @@ void ChunkPipeline::Cleanup() {
   FlipSmallComponents(&window_, false, halo_, glm::ivec3(halo_), size - 2 * halo_, chunk_lo,
                       chunk_size, &st.air_pass);
   if (mask_ != 0) {
-    ApplyCoarseBand(*field_, key_, mask_, size_, margin_, halo_, origin_, &window_, &band_,
+    ApplyCoarseBand(*field_, key_, mask_, size_, band_width_, halo_, origin_, &window_, &band_,
                     &band_scratch_, &st.classify);
   }
 }
@@ -120,14 +123,15 @@ void ChunkPipeline::Cleanup() {
 void ChunkPipeline::OctreeAndFaces() {
   // Steps 3-4: the faces the chunk's octree and air flood fill would give, computed
   // from the final classification directly (chunk_faces.h).
-  ChunkOwnFaces(window_, origin_, chunk_lo_, size_, margin_, &face_scratch_, &faces_, band());
+  ChunkOwnFaces(window_, origin_, chunk_lo_, size_, deep() ? 2 * margin_ : margin_, &face_scratch_,
+                &faces_, band());
   own_faces_ = faces_.size();
   result_.stats.faces = own_faces_;
 }
 
 void ChunkPipeline::Mesh() {
   const Occupancy occ{&window_, origin_, band()};
-  AddMarginFaces(window_, origin_, chunk_lo_, size_, margin_, &faces_, band());
+  AddMarginFaces(window_, origin_, chunk_lo_, size_, margin_, &faces_, band(), deep());
   BoundaryMeshStats mesh_stats;
   BuildBoundaryMesh(faces_, occ, true, &mesh_stats, &triangle_face_, &mesh_scratch_, &lattice_);
   result_.stats.tjunctions_split = mesh_stats.tjunctions_split;
@@ -138,6 +142,35 @@ void ChunkPipeline::SmoothAndNormals() {
   const WorldSpec& spec = field_->world().spec();
   BuildAdjacency(mesh_.triangles, mesh_.positions.size(), &adjacency_scratch_, &adjacency_);
   LaplacianSmooth(adjacency_, spec.lambda, spec.smooth_iterations, &mesh_.positions, &smooth_next_);
+  ComputeVertexNormals(mesh_, NormalWeighting::kInverseArea, &normals_scratch_, &normals_);
+  if (!spec.surface_projection) return;
+  // Every vertex onto the field's surface along its smoothed normal (surface_projection.h),
+  // in the lattice it belongs to: a vertex whose 8 voxels all lie in the coarse band is
+  // a coarser chunk's vertex (scaled by 2), projected as that chunk projects it. The
+  // new positions go to smooth_next_ first: each vertex reads only its own smoothed
+  // position and normal, so the order does not matter, but the normals are recomputed
+  // from the moved mesh afterwards.
+  const WorldField& field = field_->AtLevel(key_.level);
+  const WorldField* coarse = mask_ != 0 ? &field_->AtLevel(key_.level + 1) : nullptr;
+  const Occupancy occ{&window_, origin_, band()};
+  smooth_next_.resize(mesh_.positions.size());
+  for (size_t v = 0; v < mesh_.positions.size(); ++v) {
+    const glm::dvec3& p = mesh_.positions[v];
+    const glm::ivec3 key2 = lattice_.vertices[v].key2;
+    bool in_band = coarse != nullptr && (key2.x & 1) == 0 && (key2.y & 1) == 0 && (key2.z & 1) == 0;
+    const glm::ivec3 corner = key2 / 2;
+    for (int k = 0; k < 8 && in_band; ++k)
+      in_band = occ.Coarse(corner - glm::ivec3(k & 1, (k >> 1) & 1, (k >> 2) & 1));
+    if (in_band) {
+      // Halving and doubling are exact: the coarser chunk's q and result, bit for bit.
+      smooth_next_[v] = 2.0 * ProjectOntoSurface(*coarse, 0.5 * p, normals_[v],
+                                                 kSurfaceProjectionSteps, &candidates_);
+    } else {
+      smooth_next_[v] =
+          ProjectOntoSurface(field, p, normals_[v], kSurfaceProjectionSteps, &candidates_);
+    }
+  }
+  mesh_.positions.swap(smooth_next_);
   ComputeVertexNormals(mesh_, NormalWeighting::kInverseArea, &normals_scratch_, &normals_);
 }
 

@@ -8,7 +8,9 @@
 //   OctreeAndFaces  the chunk's boundary faces (as its octree with band refinement and
 //                   the air flood fill give them: chunk_faces.h)
 //   Mesh            margin faces and the patched lattice mesh
-//   SmoothAndNormals  Laplacian smoothing and vertex normals of the extended mesh
+//   SmoothAndNormals  Laplacian smoothing, projection onto the field's surface (if the
+//                   spec's surface_projection; surface_projection.h) and vertex normals
+//                   of the extended mesh
 //   EncodeAndHash   the chunk's own triangles, canonical numbering, encoding and hash
 // A chunk without faces skips Mesh and SmoothAndNormals (has_faces() is false);
 // EncodeAndHash then hashes the empty mesh.
@@ -70,10 +72,18 @@ class ChunkPipeline {
 
  private:
   const VoxelGrid* band() const { return mask_ != 0 ? &band_ : nullptr; }
+  // Next to a coarser chunk with surface projection: a projected vertex reads one ring
+  // more than a smoothed one (its smoothed normal), and a band vertex's rings, counted in
+  // coarse voxels, reach 2M fine voxels from the chunk, inside the band or out of it. So
+  // the chunk keeps its finest leaves 2M deep and its margin shell takes every voxel out
+  // to 2M (chunk_faces.h); its neighbours next to the same coarser chunk do the same.
+  bool deep() const { return mask_ != 0 && projection_; }
 
   const WorldField* field_;  // level 0
   int size_, margin_, halo_;
-  int reach_ = 0;  // the window is the chunk grown by reach_
+  int band_width_;   // CoarseBandWidth
+  bool projection_;  // the spec's surface_projection
+  int reach_ = 0;    // the window is the chunk grown by reach_
   ChunkKey key_;
   uint32_t mask_ = 0;
   VoxelGrid band_;  // the coarse band over the window, when mask_ != 0
@@ -92,6 +102,7 @@ class ChunkPipeline {
   std::vector<glm::dvec3> smooth_next_;
   NormalsScratch normals_scratch_;
   std::vector<glm::dvec3> normals_;
+  std::vector<uint32_t> candidates_;  // IsStoneAtLattice's scratch
   std::vector<uint32_t> remap_, used_;
   GeneratedChunk result_;
 };

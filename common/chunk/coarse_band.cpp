@@ -10,12 +10,18 @@
 
 namespace cave {
 
+int CoarseBandWidth(const WorldSpec& spec) {
+  return spec.smooth_iterations + 2 + (spec.surface_projection ? 1 : 0);
+}
+
 Status LodSupported(const WorldSpec& spec) {
   const int margin = spec.smooth_iterations + 2;
-  if (3 * margin + 1 >= spec.chunk_size) {
-    return Unexpected("levels of detail need chunk_size > 3 * (smooth_iterations + 2) + 1 = " +
-                      std::to_string(3 * margin + 1) + " voxels; this world has chunk_size " +
-                      std::to_string(spec.chunk_size));
+  const int reach = 2 * margin + CoarseBandWidth(spec) + 1;
+  if (reach >= spec.chunk_size) {
+    return Unexpected(
+        "levels of detail need chunk_size > 2 * (smooth_iterations + 2) + band width + 1 = " +
+        std::to_string(reach) + " voxels; this world has chunk_size " +
+        std::to_string(spec.chunk_size));
   }
   return OkStatus();
 }

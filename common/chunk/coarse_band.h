@@ -17,7 +17,11 @@
 // The band: the level-(l + 1) voxels within `width` (Chebyshev, in coarse voxels) of a
 // coarser neighbour's box, or inside it. width = M = K + 2 coarse voxels: the smoothing
 // rings and normals of every vertex on the shared border, counted in the coarser
-// chunk's voxels, stay inside it. The thesis's octree has no such band (its nodes come
+// chunk's voxels, stay inside it. With surface projection (surface_projection.h) a
+// border vertex's final normal reads its neighbours' projected positions, which read
+// their own smoothed normals: one ring more, width M + 1 (CoarseBandWidth). The band's
+// inner edge is where the T-junction patch changes the coarser chunk's topology, so the
+// rings must end one voxel short of it. The thesis's octree has no such band (its nodes come
 // from one classification); this is where the pipeline departs from chapter 3 to join
 // levels.
 //
@@ -25,8 +29,8 @@
 // fine chunks agree wherever both see the band. It needs every coarser chunk within
 // reach of a chunk's mesh to be one of its 26 neighbours: in a 2:1 balanced cover a
 // coarser chunk that does not touch a chunk is at least chunk_size voxels away, so
-// LodSupported() requires the mesh's reach plus the band, 3M + 1 voxels, to be less than
-// chunk_size.
+// LodSupported() requires the mesh's reach plus the band, 2M + width + 1 voxels, to be
+// less than chunk_size.
 //
 // Thread safety: pure over caller-owned data (the field is thread-safe).
 #pragma once
@@ -45,6 +49,10 @@ namespace cave {
 // Whether worlds of `spec` can be served in mixed-level covers (see above); the reason
 // if not. Uniform-level chunks work for every spec.
 Status LodSupported(const WorldSpec& spec);
+
+// The band's width in coarse voxels for worlds of `spec`: smooth_iterations + 2, plus 1
+// with surface_projection (see above).
+int CoarseBandWidth(const WorldSpec& spec);
 
 // Reused buffers of ApplyCoarseBand (one per thread).
 struct CoarseBandScratch {

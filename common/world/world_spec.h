@@ -31,7 +31,11 @@ namespace cave {
 //      wire encoding (chunk_codec.h) decodes to the canonical bytes exactly. Same
 //      surfaces, renumbered. Also: the noise takes the spec's noise.seed (generator 2
 //      used the world seed whatever noise.seed said; worlds without it are unchanged).
-inline constexpr uint32_t kGeneratorVersion = 3;
+//   4: smoothed vertices projected onto the distribution function's surface along their
+//      normals (chunk/surface_projection.h; spec surface_projection, default on). With
+//      surface_projection off a chunk has generator 3's surfaces exactly (only the
+//      version in its encoding differs).
+inline constexpr uint32_t kGeneratorVersion = 4;
 
 // A chamber or passage of the cave system. `core` in [0, 1) widens the part of the
 // primitive that is certainly air: the normalised distance the distribution function
@@ -86,6 +90,10 @@ struct WorldSpec {
   int cleanup_extent = 8;
   int smooth_iterations = 2;
   double lambda = 0.5;
+  // After smoothing, move each vertex onto the distribution function's surface along
+  // its normal, within half a voxel (chunk/surface_projection.h). Off: the thesis's
+  // pure Laplacian smoothing (chapter 4).
+  bool surface_projection = true;
   // Speleothem families and ratio; every chamber draws its formations from its own
   // seed, so speleothems->seed is not used (ResolveDefaults sets it to the world seed).
   // Empty: none.

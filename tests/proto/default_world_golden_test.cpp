@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/chunk/chunk_encoding.h"
 #include "common/chunk/chunk_generator.h"
 #include "proto/world_spec_convert.h"
 
@@ -62,6 +63,48 @@ TEST(DefaultWorldGolden, ChunkHashesMatchTheGoldenFile) {
   EXPECT_EQ(actual.str(), expected.str())
       << "chunk bytes changed: if deliberate, bump kGeneratorVersion and regenerate "
          "(tests/golden/README.md)";
+}
+
+// The golden file of generator 3, the last without surface projection: the pure
+// Laplacian pipeline of thesis chapter 4.
+constexpr char kGenerator3Chunks[] =
+    "0 5 -13 eb2fcf8526dd20d1 968\n"
+    "1 5 -13 437d48cc4a2a35b1 1156\n"
+    "2 5 -13 b8efa6dad8ca3fa6 0\n"
+    "0 6 -13 e6ef9832e5ea657f 4492\n"
+    "1 6 -13 4c392171f09dc303 2396\n"
+    "2 6 -13 bae43857e097ac51 0\n"
+    "0 5 -12 7ce617cb21a58eb2 908\n"
+    "1 5 -12 eea72dd473e9971a 1644\n"
+    "2 5 -12 c01b6e2d9e5191fc 0\n"
+    "0 6 -12 2fc09a73c8c2a796 3404\n"
+    "1 6 -12 733c5c37be695ea7 5108\n"
+    "2 6 -12 a9e0f87f1f8c16de 0\n"
+    "0 5 -11 a69ada078ce26789 3284\n"
+    "1 5 -11 d825f98a8cccc891 466\n"
+    "2 5 -11 018dc540653c1669 0\n"
+    "0 6 -11 5f58be6c922b79fc 1474\n"
+    "1 6 -11 fdac3d72ad64c17a 364\n"
+    "2 6 -11 00f76041a1f8d958 0\n";
+
+// With surface_projection off the chunks are generator 3's: the same meshes, so the same
+// bytes once encoded under version 3 (the version is the only other difference).
+TEST(DefaultWorldGolden, WithoutProjectionChunksAreGenerator3s) {
+  auto spec = LoadWorldSpec("default");
+  ASSERT_TRUE(spec) << spec.error();
+  spec->surface_projection = false;
+  const auto world = World::Build(*spec);
+  ASSERT_TRUE(world) << world.error();
+  const WorldField field(*world);
+  std::ostringstream actual;
+  for (const ChunkKey& k : GoldenKeys(*world)) {
+    const GeneratedChunk c = GenerateChunk(field, k);
+    char line[96];
+    std::snprintf(line, sizeof line, "%d %d %d %016llx %zu\n", k.x, k.y, k.z,
+                  static_cast<unsigned long long>(ChunkHash(c.mesh, 3)), c.mesh.triangles.size());
+    actual << line;
+  }
+  EXPECT_EQ(actual.str(), kGenerator3Chunks);
 }
 
 }  // namespace

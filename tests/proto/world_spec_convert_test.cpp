@@ -30,6 +30,7 @@ WorldSpec Everything() {
   s.cleanup_extent = 5;
   s.smooth_iterations = 3;
   s.lambda = 0.7;
+  s.surface_projection = false;
   SpeleothemParams params;
   params.families = {{10, 1.5, 2.5, 3.0}, {0, 2.0, 2.0, 0.5}};
   params.ratio = 2.25;

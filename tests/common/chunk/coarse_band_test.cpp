@@ -4,6 +4,7 @@
 #include <map>
 #include <set>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -20,9 +21,10 @@ using testing::MustBuild;
 
 // The two-chamber world at 0.25 m voxels: 4 m chunks, so that the box [2, 6) x [0, 4) x
 // [0, 4) of level-0 chunks has surface in each of its eight octants.
-WorldSpec TwoChamberSpec(uint64_t seed = 5) {
+WorldSpec TwoChamberSpec(uint64_t seed = 5, bool projection = true) {
   WorldSpec spec = testing::TwoChamberSpec(seed);
   spec.voxel_size = 0.25;
+  spec.surface_projection = projection;
   return spec;
 }
 const glm::ivec3 kBoxLo(2, 0, 0);
@@ -103,20 +105,22 @@ TEST(CoarseBandTest, LevelOneRegionIsSeamless) {
   EXPECT_TRUE(r.seamless()) << r.interior_open_edges << " cracks";
 }
 
-// Every corner placement of the fine block, two seeds: the mixed cover welds into a
-// closed manifold except on its outer boundary. Without the coarse band (every mask
-// cleared) the same cover cracks along the level border wherever the surface crosses
-// it, so the check can fail.
+// Every corner placement of the fine block, two seeds, with and without surface
+// projection: the mixed cover welds into a closed manifold except on its outer boundary.
+// Without the coarse band (every mask cleared) the same cover cracks along the level
+// border wherever the surface crosses it, so the check can fail.
 TEST(CoarseBandTest, TwoLevelCoversAreSeamless) {
-  for (uint64_t seed : {5u, 9u}) {
-    const World world = MustBuild(TwoChamberSpec(seed));
+  for (const auto& [seed, projection] :
+       {std::pair{5u, true}, std::pair{9u, true}, std::pair{5u, false}, std::pair{9u, false}}) {
+    const World world = MustBuild(TwoChamberSpec(seed, projection));
     const WorldField field(world);
     int crossed = 0;
     for (int corner = 0; corner < 8; ++corner) {
       const glm::ivec3 fine(corner & 1, corner >> 1 & 1, corner >> 2);
       const auto masks = Masks(TwoLevelCover(kBoxLo, fine));
       const auto chunks = Generate(field, masks);
-      SCOPED_TRACE(::testing::Message() << "seed " << seed << " corner " << corner);
+      SCOPED_TRACE(::testing::Message()
+                   << "seed " << seed << " projection " << projection << " corner " << corner);
       EXPECT_GT(Triangles(chunks, 1), 0u);
       const RegionReport r = Validate(chunks, world.spec().voxel_size);
       EXPECT_TRUE(r.seamless()) << r.interior_open_edges << " cracks, "

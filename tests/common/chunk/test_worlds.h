@@ -35,7 +35,8 @@ inline WorldSpec TwoChamberSpec(uint64_t seed = 5) {
 }
 
 // The thesis's single sphere (core 0) in a world of 1 m voxels: equivalent to
-// cave-client model --depth D when the noise frequency is scaled by 1/N.
+// cave-client model --depth D when the noise frequency is scaled by 1/N (the thesis's
+// pure Laplacian smoothing: no surface projection).
 inline WorldSpec ThesisSphereSpec(int n, double model_frequency, int octaves, uint64_t seed,
                                   int cleanup_extent, int smooth_iterations, int chunk_size) {
   WorldSpec s;
@@ -48,6 +49,7 @@ inline WorldSpec ThesisSphereSpec(int n, double model_frequency, int octaves, ui
   s.cleanup_extent = cleanup_extent;
   s.smooth_iterations = smooth_iterations;
   s.lambda = 0.5;
+  s.surface_projection = false;
   s.primitives.push_back({Sphere{glm::dvec3(0.5 * n), 0.5 * n}, 0.0, false, 0});
   return s;
 }

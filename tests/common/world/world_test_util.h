@@ -80,6 +80,7 @@ inline std::vector<uint64_t> SpecBits(const WorldSpec& s) {
   out.push_back(static_cast<uint64_t>(s.cleanup_extent));
   out.push_back(static_cast<uint64_t>(s.smooth_iterations));
   AppendBits(s.lambda, &out);
+  out.push_back(s.surface_projection);
   out.push_back(s.speleothems.has_value());
   if (s.speleothems) {
     out.push_back(s.speleothems->families.size());
