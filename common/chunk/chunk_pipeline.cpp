@@ -144,17 +144,32 @@ void ChunkPipeline::SmoothAndNormals() {
   LaplacianSmooth(adjacency_, spec.lambda, spec.smooth_iterations, &mesh_.positions, &smooth_next_);
   ComputeVertexNormals(mesh_, NormalWeighting::kInverseArea, &normals_scratch_, &normals_);
   if (!spec.surface_projection) return;
-  // Every vertex onto the field's surface along its smoothed normal (surface_projection.h),
-  // in the lattice it belongs to: a vertex whose 8 voxels all lie in the coarse band is
-  // a coarser chunk's vertex (scaled by 2), projected as that chunk projects it. The
-  // new positions go to smooth_next_ first: each vertex reads only its own smoothed
-  // position and normal, so the order does not matter, but the normals are recomputed
-  // from the moved mesh afterwards.
+  // Every vertex the chunk's output reads onto the field's surface along its smoothed
+  // normal (surface_projection.h): the vertices of its own triangles (their positions)
+  // and their neighbours (the normals of the moved mesh). Other margin vertices would
+  // change nothing encoded. A vertex whose 8 voxels all lie in the coarse band is a
+  // coarser chunk's vertex (scaled by 2), projected in the coarser lattice with the
+  // coarser field, as that chunk projects it. Each vertex reads only its own smoothed
+  // position and normal, so the order does not matter.
+  project_.assign(mesh_.positions.size(), 0);
+  for (size_t t = 0; t < mesh_.triangles.size(); ++t) {
+    if (triangle_face_[t] >= own_faces_) continue;
+    for (uint32_t v : mesh_.triangles[t]) project_[v] = 1;
+  }
+  for (size_t v = 0; v < mesh_.positions.size(); ++v) {
+    if (project_[v] != 1) continue;
+    for (uint32_t i = adjacency_.offsets[v]; i < adjacency_.offsets[v + 1]; ++i) {
+      uint8_t& u = project_[adjacency_.neighbours[i]];
+      if (u == 0) u = 2;
+    }
+  }
   const WorldField& field = field_->AtLevel(key_.level);
   const WorldField* coarse = mask_ != 0 ? &field_->AtLevel(key_.level + 1) : nullptr;
+  for (WorldField::PointCache& c : point_cache_) c.valid = false;  // Bind may change fields
   const Occupancy occ{&window_, origin_, band()};
-  smooth_next_.resize(mesh_.positions.size());
+  smooth_next_ = mesh_.positions;
   for (size_t v = 0; v < mesh_.positions.size(); ++v) {
+    if (project_[v] == 0) continue;
     const glm::dvec3& p = mesh_.positions[v];
     const glm::ivec3 key2 = lattice_.vertices[v].key2;
     bool in_band = coarse != nullptr && (key2.x & 1) == 0 && (key2.y & 1) == 0 && (key2.z & 1) == 0;
@@ -164,10 +179,10 @@ void ChunkPipeline::SmoothAndNormals() {
     if (in_band) {
       // Halving and doubling are exact: the coarser chunk's q and result, bit for bit.
       smooth_next_[v] = 2.0 * ProjectOntoSurface(*coarse, 0.5 * p, normals_[v],
-                                                 kSurfaceProjectionSteps, &candidates_);
+                                                 kSurfaceProjectionSteps, &point_cache_[1]);
     } else {
       smooth_next_[v] =
-          ProjectOntoSurface(field, p, normals_[v], kSurfaceProjectionSteps, &candidates_);
+          ProjectOntoSurface(field, p, normals_[v], kSurfaceProjectionSteps, &point_cache_[0]);
     }
   }
   mesh_.positions.swap(smooth_next_);

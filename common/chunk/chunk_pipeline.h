@@ -102,7 +102,8 @@ class ChunkPipeline {
   std::vector<glm::dvec3> smooth_next_;
   NormalsScratch normals_scratch_;
   std::vector<glm::dvec3> normals_;
-  std::vector<uint32_t> candidates_;  // IsStoneAtLattice's scratch
+  WorldField::PointCache point_cache_[2];  // the chunk's level and the next coarser
+  std::vector<uint8_t> project_;           // per vertex: needed by the chunk's output
   std::vector<uint32_t> remap_, used_;
   GeneratedChunk result_;
 };

@@ -40,16 +40,10 @@ inline constexpr int kSurfaceProjectionSteps = 6;
 
 // The point of the segment q - 0.5 n .. q + 0.5 n (lattice units of `field`'s level)
 // where `field` changes material, by `steps` bisection steps, or q itself if both ends
-// have the same material (also for n = 0). `candidates`: scratch storage for
-// IsStoneAtLattice (may be null). Precondition: steps >= 0.
+// have the same material (also for n = 0). `cache`: the caller's point cache for
+// IsStoneAtLattice (one per thread; it does not change the result). Precondition:
+// steps >= 0.
 glm::dvec3 ProjectOntoSurface(const WorldField& field, const glm::dvec3& q, const glm::dvec3& n,
-                              int steps, std::vector<uint32_t>* candidates);
-
-// The signed distance along n from q to the nearest material change of `field` within
-// `reach` voxels on either side, to within 2^-steps voxel, or NaN if none: the
-// residual a projected vertex should have near 0 (for tests and measurements).
-// Searches outward in steps of 1/16 voxel, then bisects. Precondition: reach > 0.
-double SurfaceResidual(const WorldField& field, const glm::dvec3& q, const glm::dvec3& n,
-                       double reach, int steps);
+                              int steps, WorldField::PointCache* cache);
 
 }  // namespace cave

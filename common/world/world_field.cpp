@@ -167,19 +167,24 @@ bool WorldField::IsStone(const glm::ivec3& voxel) const {
   return EvaluateVoxel(voxel, candidates, &unused);
 }
 
-bool WorldField::IsStoneAtLattice(const glm::dvec3& lattice,
-                                  std::vector<uint32_t>* candidates) const {
+bool WorldField::IsStoneAtLattice(const glm::dvec3& lattice) const {
+  PointCache cache;
+  return IsStoneAtLattice(lattice, &cache);
+}
+
+bool WorldField::IsStoneAtLattice(const glm::dvec3& lattice, PointCache* cache) const {
   glm::ivec3 voxel;
   for (int a = 0; a < 3; ++a) {
     const double f = std::floor(lattice[a]);
     if (!(std::abs(f) < 2147483647.0)) return true;  // also NaN
     voxel[a] = static_cast<int>(f);
   }
-  std::vector<uint32_t> local;
-  if (candidates == nullptr) candidates = &local;
-  candidates->clear();
-  world_.PrimitivesNear(VoxelBoxMetres(voxel, glm::ivec3(1), voxel_size_), candidates);
-  return EvaluatePoint(lattice, *candidates);
+  if (!cache->valid || cache->voxel != voxel) {
+    world_.PrimitivesNear(VoxelBoxMetres(voxel, glm::ivec3(1), voxel_size_), &cache->candidates);
+    cache->voxel = voxel;
+    cache->valid = true;
+  }
+  return EvaluatePoint(lattice, cache->candidates);
 }
 
 void WorldField::EvaluateVoxels(const glm::ivec3& lo, size_t cand_begin, size_t cand_end,

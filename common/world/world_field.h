@@ -91,11 +91,19 @@ class WorldField {
   // lattice = v + 0.5, it is IsStone(v) bit for bit: the same expressions on the same
   // doubles. The speleothem fields see `lattice` as IsStone hands them a voxel centre.
   // Non-finite points and points outside the int32 voxel range are stone (the outside
-  // of the world). `candidates` (optional, contents meaningless between calls) lends its
-  // storage for the primitives near the point, so that a caller asking for many points
-  // does not allocate per point. Thread-safe.
-  bool IsStoneAtLattice(const glm::dvec3& lattice,
-                        std::vector<uint32_t>* candidates = nullptr) const;
+  // of the world). Thread-safe.
+  bool IsStoneAtLattice(const glm::dvec3& lattice) const;
+
+  // The same for a caller that asks about many points, often several in one voxel: the
+  // candidate primitives of a voxel are kept in *cache and looked up again only when
+  // the point's voxel changes. `cache` belongs to the caller, one per thread; a fresh
+  // PointCache is empty. The result is IsStoneAtLattice(lattice) whatever the cache held.
+  struct PointCache {
+    bool valid = false;
+    glm::ivec3 voxel{0};
+    std::vector<uint32_t> candidates;
+  };
+  bool IsStoneAtLattice(const glm::dvec3& lattice, PointCache* cache) const;
   double voxel_size() const { return voxel_size_; }
 
   // Classifies the voxel box [lo, lo + size) into *grid (resized to size, storage

@@ -35,7 +35,6 @@ struct Closeness {
 // How close the chunks' vertices lie to the field's surface, in their own level's voxels.
 Closeness MeasureCloseness(const WorldField& field, const std::vector<GeneratedChunk>& chunks) {
   Closeness c;
-  std::vector<uint32_t> scratch;
   for (const GeneratedChunk& g : chunks) {
     const int level = g.mesh.key.level;
     const WorldField& f = field.AtLevel(level);
@@ -45,7 +44,7 @@ Closeness MeasureCloseness(const WorldField& field, const std::vector<GeneratedC
       int stone = 0;
       for (int k = 0; k < 8; ++k) {
         const glm::dvec3 d(k & 1 ? 0.05 : -0.05, k & 2 ? 0.05 : -0.05, k & 4 ? 0.05 : -0.05);
-        stone += f.IsStoneAtLattice(q + d, &scratch);
+        stone += f.IsStoneAtLattice(q + d);
       }
       ++c.vertices;
       c.straddling += stone != 0 && stone != 8;
@@ -89,7 +88,7 @@ TEST(SurfaceProjection, ProjectOntoSurfaceBracketsACrossing) {
   const WorldField field(world);
   const GeneratedChunk c = GenerateChunk(field, ChunkKey(0, 0, 0));
   ASSERT_GT(c.mesh.positions.size(), 100u);
-  std::vector<uint32_t> scratch;
+  WorldField::PointCache scratch;
   size_t moved = 0, bracketed = 0;
   for (size_t i = 0; i < c.mesh.positions.size(); ++i) {
     // Start half a voxel off the mesh along the encoded normal: a crossing lies within
@@ -108,8 +107,8 @@ TEST(SurfaceProjection, ProjectOntoSurfaceBracketsACrossing) {
   EXPECT_EQ(bracketed, moved);
   // Without a crossing within half a voxel the point stays (deep in the rock here).
   const glm::dvec3 rock(-40.0, -40.0, -40.0);
-  EXPECT_EQ(ProjectOntoSurface(field, rock, glm::dvec3(0, 1, 0), 6, nullptr), rock);
-  EXPECT_EQ(ProjectOntoSurface(field, glm::dvec3(3.5, 3.5, 3.5), glm::dvec3(0.0), 6, nullptr),
+  EXPECT_EQ(ProjectOntoSurface(field, rock, glm::dvec3(0, 1, 0), 6, &scratch), rock);
+  EXPECT_EQ(ProjectOntoSurface(field, glm::dvec3(3.5, 3.5, 3.5), glm::dvec3(0.0), 6, &scratch),
             glm::dvec3(3.5, 3.5, 3.5));
 }
 

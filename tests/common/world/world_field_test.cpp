@@ -49,13 +49,14 @@ TEST(WorldField, PointRuleAtVoxelCentresIsTheVoxelRule) {
     const WorldField& f = field.AtLevel(level);
     const glm::ivec3 lo = glm::ivec3(-6, -6, -6) >> level, hi = glm::ivec3(50, 30, 36) >> level;
     size_t differences = 0, stone = 0, total = 0;
-    std::vector<uint32_t> scratch;
+    WorldField::PointCache cache;
     for (int z = lo.z; z < hi.z; ++z)
       for (int y = lo.y; y < hi.y; ++y)
         for (int x = lo.x; x < hi.x; ++x) {
           const glm::ivec3 v(x, y, z);
           const bool s = f.IsStone(v);
-          differences += f.IsStoneAtLattice(glm::dvec3(v) + 0.5, &scratch) != s;
+          differences += f.IsStoneAtLattice(glm::dvec3(v) + 0.5, &cache) != s;
+          differences += f.IsStoneAtLattice(glm::dvec3(v) + 0.5) != s;
           stone += s;
           ++total;
         }
