@@ -106,6 +106,7 @@ WorldField::WorldField(const World& world, size_t brick_cache_bytes, int level)
       // A power of two times the spec's size: exact, so every level's voxel centres are
       // the same doubles whichever way they are computed.
       voxel_size_(std::ldexp(world.spec().voxel_size, level)),
+      level_scale_(std::ldexp(1.0, level)),
       bias_exponent_(BiasExponent(world.spec().bias)),
       cache_(std::make_unique<BrickCache>(brick_cache_bytes)) {}
 
@@ -123,7 +124,8 @@ const WorldField& WorldField::AtLevel(int level) const {
 bool WorldField::EvaluateVoxel(const glm::ivec3& v, const std::vector<uint32_t>& candidates,
                                ClassifyStats* stats) const {
   ++stats->voxel_samples;
-  const glm::dvec3 p = (glm::dvec3(v) + 0.5) * voxel_size_;
+  const glm::dvec3 lattice = glm::dvec3(v) + 0.5;
+  const glm::dvec3 p = lattice * voxel_size_;
   double t = 1.0;
   for (uint32_t i : candidates) {
     const WorldPrimitive& prim = world_.primitives()[i];
@@ -134,10 +136,27 @@ bool WorldField::EvaluateVoxel(const glm::ivec3& v, const std::vector<uint32_t>&
   if (Bias(t, world_.spec().bias) > noise_.Sample(p)) return true;
   // Fig. 5.4: air by the original rule may still belong to a formation. Fields work in
   // voxel-lattice units.
-  const glm::dvec3 lattice = glm::dvec3(v) + 0.5;
   for (uint32_t i : candidates) {
     const SpeleothemField* f = world_.Speleothems(i);
-    if (f != nullptr && f->IsStone(lattice)) return true;
+    if (f != nullptr && f->IsStone(lattice * level_scale_)) return true;
+  }
+  return false;
+}
+
+bool WorldField::EvaluatePoint(const glm::dvec3& lattice,
+                               const std::vector<uint32_t>& candidates) const {
+  // EvaluateVoxel's expressions with lattice in place of v + 0.5 (keep the two alike).
+  const glm::dvec3 p = lattice * voxel_size_;
+  double t = 1.0;
+  for (uint32_t i : candidates) {
+    const WorldPrimitive& prim = world_.primitives()[i];
+    t = std::min(t, Remap(NormalisedDistance(prim.shape, p), prim.core));
+  }
+  if (t >= 1.0) return true;
+  if (Bias(t, world_.spec().bias) > noise_.Sample(p)) return true;
+  for (uint32_t i : candidates) {
+    const SpeleothemField* f = world_.Speleothems(i);
+    if (f != nullptr && f->IsStone(lattice * level_scale_)) return true;
   }
   return false;
 }
@@ -147,6 +166,26 @@ bool WorldField::IsStone(const glm::ivec3& voxel) const {
   world_.PrimitivesNear(VoxelBoxMetres(voxel, glm::ivec3(1), voxel_size_), &candidates);
   ClassifyStats unused;
   return EvaluateVoxel(voxel, candidates, &unused);
+}
+
+bool WorldField::IsStoneAtLattice(const glm::dvec3& lattice) const {
+  PointCache cache;
+  return IsStoneAtLattice(lattice, &cache);
+}
+
+bool WorldField::IsStoneAtLattice(const glm::dvec3& lattice, PointCache* cache) const {
+  glm::ivec3 voxel;
+  for (int a = 0; a < 3; ++a) {
+    const double f = std::floor(lattice[a]);
+    if (!(std::abs(f) < 2147483647.0)) return true;  // also NaN
+    voxel[a] = static_cast<int>(f);
+  }
+  if (!cache->valid || cache->voxel != voxel) {
+    world_.PrimitivesNear(VoxelBoxMetres(voxel, glm::ivec3(1), voxel_size_), &cache->candidates);
+    cache->voxel = voxel;
+    cache->valid = true;
+  }
+  return EvaluatePoint(lattice, cache->candidates);
 }
 
 void WorldField::EvaluateVoxels(const glm::ivec3& lo, size_t cand_begin, size_t cand_end,
@@ -184,7 +223,7 @@ void WorldField::EvaluateVoxels(const glm::ivec3& lo, size_t cand_begin, size_t 
       const glm::dvec3 lattice = glm::dvec3(v) + 0.5;
       for (size_t c = cand_begin; c < cand_end; ++c) {
         const SpeleothemField* f = world_.Speleothems(work->candidates[work->lists[c]].index);
-        if (f != nullptr && f->IsStone(lattice)) {
+        if (f != nullptr && f->IsStone(lattice * level_scale_)) {
           work->Set(v);
           break;
         }
@@ -242,9 +281,10 @@ void WorldField::ClassifyBlock(const glm::ivec3& lo, int size, size_t cand_begin
   bool formations = false;
   for (size_t c = near_begin; c < near_end; ++c) {
     const SpeleothemField* f = world_.Speleothems(work->candidates[work->lists[c]].index);
-    formations = formations ||
-                 (f != nullptr &&
-                  f->AnyFormation(glm::ivec2(lo.x, lo.z), glm::ivec2(lo.x + size, lo.z + size)));
+    formations =
+        formations ||
+        (f != nullptr && f->AnyFormation(glm::ivec2(lo.x, lo.z) * (1 << level_),
+                                         glm::ivec2(lo.x + size, lo.z + size) * (1 << level_)));
   }
   if (t_hi <= 0.0 && !formations) return fill(false);  // a chamber's core: air, no noise
   // In a core with formations (t_hi <= 0) no noise can decide the block: Bias(0) = 0
@@ -284,7 +324,7 @@ void WorldField::ResolvePending(BrickWork* work) const {
     const glm::dvec3 lattice = glm::dvec3(work->voxel[i]) + 0.5;
     for (uint32_t k = work->list_begin[i]; !stone && k < work->list_end[i]; ++k) {
       const SpeleothemField* f = world_.Speleothems(work->pending_lists[k]);
-      stone = f != nullptr && f->IsStone(lattice);
+      stone = f != nullptr && f->IsStone(lattice * level_scale_);
     }
     if (stone) work->Set(work->voxel[i]);
   }

@@ -85,6 +85,27 @@ class WorldField {
   // The raw material (before cleanup) of one voxel; true for stone.
   bool IsStone(const glm::ivec3& voxel) const;
 
+  // The raw material at an arbitrary point, given in this level's lattice units (world
+  // metres = lattice * voxel_size()): the rule of a voxel centre applied at that point,
+  // with the primitives near the voxel holding it (floor(lattice)). At a voxel centre,
+  // lattice = v + 0.5, it is IsStone(v) bit for bit: the same expressions on the same
+  // doubles. The speleothem fields see `lattice` as IsStone hands them a voxel centre.
+  // Non-finite points and points outside the int32 voxel range are stone (the outside
+  // of the world). Thread-safe.
+  bool IsStoneAtLattice(const glm::dvec3& lattice) const;
+
+  // The same for a caller that asks about many points, often several in one voxel: the
+  // candidate primitives of a voxel are kept in *cache and looked up again only when
+  // the point's voxel changes. `cache` belongs to the caller, one per thread; a fresh
+  // PointCache is empty. The result is IsStoneAtLattice(lattice) whatever the cache held.
+  struct PointCache {
+    bool valid = false;
+    glm::ivec3 voxel{0};
+    std::vector<uint32_t> candidates;
+  };
+  bool IsStoneAtLattice(const glm::dvec3& lattice, PointCache* cache) const;
+  double voxel_size() const { return voxel_size_; }
+
   // Classifies the voxel box [lo, lo + size) into *grid (resized to size, storage
   // reused; grid voxel (0, 0, 0) is world voxel lo), from cached bricks where it can.
   // Adds to *stats if given (classified_voxels: the voxels of the bricks this call
@@ -103,6 +124,8 @@ class WorldField {
   struct BrickWork;
   bool EvaluateVoxel(const glm::ivec3& v, const std::vector<uint32_t>& candidates,
                      ClassifyStats* stats) const;
+  // EvaluateVoxel's rule at lattice point `lattice` (metres lattice * voxel_size_).
+  bool EvaluatePoint(const glm::dvec3& lattice, const std::vector<uint32_t>& candidates) const;
   void ClassifyBlock(const glm::ivec3& lo, int size, size_t cand_begin, size_t cand_end,
                      BrickWork* work) const;
   void EvaluateVoxels(const glm::ivec3& lo, size_t cand_begin, size_t cand_end,
@@ -117,6 +140,9 @@ class WorldField {
   FractalNoise noise_;
   NoiseBatch noise_batch_;  // noise_ over arrays of points, bit for bit (noise_batch.h)
   double voxel_size_;
+  // Speleothem fields work in level-0 lattice units: a level-l lattice point times 2^l
+  // (exact), so a coarse voxel sees the formations at its centre.
+  double level_scale_;
   double bias_exponent_;  // BiasExponent(spec.bias), computed once
   std::unique_ptr<BrickCache> cache_;
   // The coarser levels' fields (AtLevel), each made once.
