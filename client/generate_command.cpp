@@ -128,7 +128,7 @@ int RunGenerateCommand(int argc, char** argv, int first) {
   const protocol::WorldInfo info = protocol::DescribeWorld(*world);
   protocol::RegionChunks region_keys = protocol::ChunksOfRequest(o.request, info, kMaxChunks);
   if (!region_keys.ok()) return Usage(region_keys.message);
-  std::vector<ChunkKey>& keys = region_keys.keys;
+  std::vector<ChunkKey> keys = region_keys.Keys();
   std::sort(keys.begin(), keys.end());
 
   const auto start = std::chrono::steady_clock::now();

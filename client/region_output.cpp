@@ -33,8 +33,9 @@ AssembledRegion AssembleRegion(const std::vector<RegionChunk>& chunks, double vo
     meshes.push_back(c.mesh);
     out.chunks_with_surface += !c.mesh->empty();
     const ChunkKey& k = c.mesh->key;
-    out.chunk_hashes[std::to_string(k.x) + "," + std::to_string(k.y) + "," + std::to_string(k.z)] =
-        HashHex(c.hash);
+    // "x,y,z", and "x,y,z@level" above level 0 (so a cover's keys stay distinct).
+    out.chunk_hashes[std::to_string(k.x) + "," + std::to_string(k.y) + "," + std::to_string(k.z) +
+                     (k.level != 0 ? "@" + std::to_string(k.level) : "")] = HashHex(c.hash);
   }
   out.report = ValidateRegion(meshes, voxel_size);
   out.welded = WeldChunks(meshes, voxel_size);

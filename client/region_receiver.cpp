@@ -1,5 +1,6 @@
 #include "client/region_receiver.h"
 
+#include <set>
 #include <utility>
 
 #include "client/chunk_check.h"
@@ -28,16 +29,22 @@ Expected<RegionReceiver> RegionReceiver::Create(const p::RegionRequest& request,
                                                 const p::WorldInfo& world, uint64_t max_chunks) {
   p::RegionChunks chunks = p::ChunksOfRequest(request, world, max_chunks);
   if (!chunks.ok()) return Unexpected(chunks.message);
-  std::set<ChunkKey> region(chunks.keys.begin(), chunks.keys.end());
+  // A held entry can be skipped only if it names a chunk of the region with its mask.
+  std::set<std::pair<ChunkKey, uint32_t>> region;
+  for (const CoverChunk& c : chunks.chunks) region.insert({c.key, c.coarser_mask});
   size_t held = 0;
-  for (const p::HeldChunk& h : request.held) held += region.count(h.key);
-  return RegionReceiver(world, request.request_id, std::move(chunks.keys), held);
+  for (const p::HeldChunk& h : request.held) held += region.count({h.key, h.coarser_mask});
+  return RegionReceiver(world, request.request_id, std::move(chunks.chunks), held);
 }
 
-RegionReceiver::RegionReceiver(const p::WorldInfo& world, uint32_t id, std::vector<ChunkKey> keys,
-                               size_t held_in_region)
-    : world_(world), id_(id), keys_(std::move(keys)), held_in_region_(held_in_region) {
-  for (const ChunkKey& k : keys_) slots_.emplace(k, false);
+RegionReceiver::RegionReceiver(const p::WorldInfo& world, uint32_t id,
+                               std::vector<CoverChunk> chunks, size_t held_in_region)
+    : world_(world), id_(id), chunks_(std::move(chunks)), held_in_region_(held_in_region) {
+  keys_.reserve(chunks_.size());
+  for (const CoverChunk& c : chunks_) {
+    keys_.push_back(c.key);
+    slots_.emplace(c.key, Slot{c.coarser_mask, false});
+  }
 }
 
 RegionReceiver::Outcome RegionReceiver::End(Event event, std::string message, std::string kind) {
@@ -56,13 +63,20 @@ RegionReceiver::Outcome RegionReceiver::OnChunk(const p::ChunkData& chunk, Chunk
     return {Event::kNotInRegion, name + " is not in the region of request " + std::to_string(id_),
             "not_in_region"};
   }
-  if (slot->second) return {Event::kDuplicate, name + " was sent twice", "duplicate"};
+  if (slot->second.coarser_mask != chunk.coarser_mask) {
+    return {Event::kNotInRegion,
+            name + " came with coarser mask " + std::to_string(chunk.coarser_mask) +
+                "; the cover of request " + std::to_string(id_) + " gives it " +
+                std::to_string(slot->second.coarser_mask),
+            "not_in_region"};
+  }
+  if (slot->second.arrived) return {Event::kDuplicate, name + " was sent twice", "duplicate"};
   ++received_;
   std::string kind;
   if (Status checked = CheckChunk(chunk, world_, &kind, decoded, info); !checked) {
     return {Event::kBadChunk, checked.error(), std::move(kind)};
   }
-  slot->second = true;
+  slot->second.arrived = true;
   return {Event::kChunk, "", ""};
 }
 
@@ -104,8 +118,8 @@ RegionReceiver::Outcome RegionReceiver::OnError(const p::Error& error) {
 
 std::vector<ChunkKey> RegionReceiver::Missing() const {
   std::vector<ChunkKey> missing;
-  for (const auto& [key, arrived] : slots_) {
-    if (!arrived) missing.push_back(key);
+  for (const auto& [key, slot] : slots_) {
+    if (!slot.arrived) missing.push_back(key);
   }
   return missing;
 }

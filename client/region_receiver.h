@@ -4,12 +4,14 @@
 // common/protocol/region_chunks.h), takes the decoded server messages that belong to the
 // request, and says what each one means. fetch, record/replay and load all stream
 // through it, so every client checks a region the same way:
-//  - a chunk must carry this request's id, be in the region, arrive once, and pass
-//    CheckChunk (its wire encoding decoded, hash over the canonical bytes, decodable,
-//    right key, chunk size and generator);
+//  - a chunk must carry this request's id, be in the region (its key, level included),
+//    carry the coarser mask the region gives it (else kNotInRegion: it was made for
+//    another cover), arrive once, and pass CheckChunk (its wire encoding decoded, hash
+//    over the canonical bytes, decodable, right key, chunk size and generator);
 //  - RegionComplete ends the request: cancelled, or complete when its counts agree with
 //    what arrived (total = the region's chunks, sent = the chunks received, sent +
-//    skipped = total, skipped at most the held entries of the region);
+//    skipped = total, skipped at most the held entries naming a region chunk's key and
+//    mask);
 //  - a request-scoped Error ends it (no RegionComplete follows, protocol.proto); a
 //    message-scoped one (DUPLICATE_REQUEST, UNKNOWN_REQUEST: the server ignored one of
 //    our messages) does not.
@@ -29,6 +31,7 @@
 #include "common/base/expected.h"
 #include "common/chunk/chunk_key.h"
 #include "common/chunk/chunk_mesh.h"
+#include "common/chunk/lod_cover.h"
 #include "common/protocol/messages.h"
 #include "common/protocol/region_chunks.h"
 
@@ -69,8 +72,10 @@ class RegionReceiver {
                                          const protocol::WorldInfo& world, uint64_t max_chunks);
 
   uint32_t request_id() const { return id_; }
-  // The region's chunks, nearest-first to the focus (the server's order).
+  // The region's chunks, nearest-first to the focus (the server's order), and each one's
+  // coarser mask (in the same order; 0 for every chunk of a plain region).
   const std::vector<ChunkKey>& keys() const { return keys_; }
+  const std::vector<CoverChunk>& chunks() const { return chunks_; }
   bool Contains(const ChunkKey& key) const { return slots_.count(key) != 0; }
 
   // A chunk with this request's id. `decoded` (may be null) receives the mesh of a chunk
@@ -89,14 +94,19 @@ class RegionReceiver {
   std::vector<ChunkKey> Missing() const;
 
  private:
-  RegionReceiver(const protocol::WorldInfo& world, uint32_t id, std::vector<ChunkKey> keys,
+  RegionReceiver(const protocol::WorldInfo& world, uint32_t id, std::vector<CoverChunk> chunks,
                  size_t held_in_region);
   Outcome End(Event event, std::string message = "", std::string kind = "");
 
   protocol::WorldInfo world_;
   uint32_t id_ = 0;
   std::vector<ChunkKey> keys_;
-  std::map<ChunkKey, bool> slots_;  // key -> arrived and passed
+  std::vector<CoverChunk> chunks_;
+  struct Slot {
+    uint32_t coarser_mask = 0;
+    bool arrived = false;  // arrived and passed
+  };
+  std::map<ChunkKey, Slot> slots_;
   size_t held_in_region_ = 0;
   size_t received_ = 0;  // chunks that arrived for a key of the region, once each
   bool ended_ = false;

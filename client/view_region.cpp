@@ -29,7 +29,7 @@ ViewRegion MakeViewRegion(const protocol::WorldInfo& world, const glm::dvec3& po
   v.request.radius = r;
   v.request.focus = centre;
   // The chunk set by the server's rule (clipped to the world), in key order.
-  v.keys = protocol::ChunksOfRequest(v.request, world, kMaxViewChunks).keys;
+  v.keys = protocol::ChunksOfRequest(v.request, world, kMaxViewChunks).Keys();
   std::sort(v.keys.begin(), v.keys.end());
   return v;
 }

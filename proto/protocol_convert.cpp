@@ -1,5 +1,7 @@
 #include "proto/protocol_convert.h"
 
+#include <algorithm>
+
 #include "cave/protocol.pb.h"
 
 namespace cave {
@@ -15,14 +17,23 @@ void ToPb(const glm::dvec3& v, pb::Vec3* out) {
   out->set_y(v.y);
   out->set_z(v.z);
 }
+// A wire level above kMaxLevel reads as kMaxLevel + 1 (messages.h): it fits the int32
+// of ChunkKey, whoever acts on it refuses it, and it cannot wrap to a valid level.
 ChunkKey FromPb(const pb::ChunkKey& k) {
-  return {k.x(), k.y(), k.z()};
+  const uint32_t level = std::min<uint32_t>(k.level(), kMaxLevel + 1);
+  return {k.x(), k.y(), k.z(), static_cast<int32_t>(level)};
 }
 void ToPb(const ChunkKey& k, pb::ChunkKey* out) {
   out->set_x(k.x);
   out->set_y(k.y);
   out->set_z(k.z);
+  // A negative level (no such key) goes out as above kMaxLevel, never as a valid one.
+  out->set_level(k.level < 0 ? kMaxLevel + 1 : static_cast<uint32_t>(k.level));
 }
+
+// Level starts beyond this many are not copied: CheckLodPolicy refuses more than
+// kMaxLevel anyway, so a hostile list costs nothing beyond its parse.
+constexpr int kMaxLevelStarts = kMaxLevel + 1;
 
 // At most this many encodings of a Hello or WorldInfo are read: a real list names a
 // few, and the cap bounds what a hostile one costs.
@@ -41,12 +52,15 @@ pb::MeshEncoding ToPb(MeshEncoding e) {
   return static_cast<pb::MeshEncoding>(e);
 }
 
+// Every field but the mesh (SerializeChunkFrameHead writes the mesh after these, so a
+// chunk's frame is the same whichever way it is built).
 void FillChunk(const p::ChunkData& c, pb::Chunk* out) {
   out->set_request_id(c.request_id);
   ToPb(c.key, out->mutable_key());
   out->set_hash(c.hash);
   out->set_empty(c.empty);
   out->set_encoding(ToPb(c.encoding));
+  out->set_coarser_mask(c.coarser_mask);
 }
 
 void AppendVarint(uint64_t v, std::string* out) {
@@ -57,10 +71,26 @@ void AppendVarint(uint64_t v, std::string* out) {
   out->push_back(static_cast<char>(v));
 }
 
-size_t VarintSize(uint64_t v) {
-  size_t n = 1;
-  for (; v >= 0x80; v >>= 7) ++n;
-  return n;
+// The ServerMessage of `chunk` up to its mesh bytes (no frame length). Chunk's fields in
+// field-number order but the mesh (field 6) last, after the coarser mask (field 7, only
+// present when not 0: then the order is protobuf's own): the head ends with the mesh
+// field's tag and length.
+std::string ChunkMessageHead(const p::ChunkData& chunk) {
+  pb::Chunk fields;
+  FillChunk(chunk, &fields);
+  std::string chunk_head = fields.SerializeAsString();
+  const size_t mesh = chunk.mesh.size();
+  if (mesh > 0) {
+    chunk_head.push_back(static_cast<char>((6 << 3) | 2));  // field 6, length-delimited
+    AppendVarint(mesh, &chunk_head);
+  }
+  const size_t chunk_size = chunk_head.size() + mesh;
+  std::string head;
+  head.reserve(16 + chunk_head.size());
+  head.push_back(static_cast<char>((2 << 3) | 2));  // ServerMessage field 2, length-delimited
+  AppendVarint(chunk_size, &head);
+  head += chunk_head;
+  return head;
 }
 
 }  // namespace
@@ -91,7 +121,15 @@ Expected<p::ClientMessage> ParseClientMessage(std::string_view payload) {
       }
       if (r.has_focus()) out.focus = FromPb(r.focus());
       out.held.reserve(static_cast<size_t>(r.held_size()));
-      for (const pb::HeldChunk& h : r.held()) out.held.push_back({FromPb(h.key()), h.hash()});
+      for (const pb::HeldChunk& h : r.held()) {
+        out.held.push_back({FromPb(h.key()), h.hash(), h.coarser_mask()});
+      }
+      if (r.has_lod()) {
+        const auto& starts = r.lod().level_start();
+        out.lod.emplace(starts.begin(), starts.begin() + std::min(starts.size(), kMaxLevelStarts));
+      }
+      out.keys.reserve(static_cast<size_t>(r.keys_size()));
+      for (const pb::ChunkKey& k : r.keys()) out.keys.push_back(FromPb(k));
       return p::ClientMessage(std::move(out));
     }
     case pb::ClientMessage::kCancel:
@@ -130,7 +168,13 @@ std::string SerializeClientMessage(const p::ClientMessage& message) {
         pb::HeldChunk* held = out->add_held();
         ToPb(h.key, held->mutable_key());
         held->set_hash(h.hash);
+        held->set_coarser_mask(h.coarser_mask);
       }
+      if (r.lod) {
+        pb::LodPolicy* lod = out->mutable_lod();
+        for (double d : *r.lod) lod->add_level_start(d);
+      }
+      for (const ChunkKey& k : r.keys) ToPb(k, out->add_keys());
     }
     void operator()(const p::Cancel& c) const { m->mutable_cancel()->set_request_id(c.request_id); }
     void operator()(const p::Ping& ping) const { m->mutable_ping()->set_nonce(ping.nonce); }
@@ -163,6 +207,7 @@ Expected<p::ServerMessage> ParseServerMessage(std::string_view payload) {
                     l.idle_timeout_ms(),        l.max_connections()};
       out.world_name = w.world_name();
       out.encodings = EncodingsOf(w.encodings());
+      out.lod_supported = w.lod_supported();
       return p::ServerMessage(std::move(out));
     }
     case pb::ServerMessage::kChunk: {
@@ -171,8 +216,16 @@ Expected<p::ServerMessage> ParseServerMessage(std::string_view payload) {
       if (!IsKnownMeshEncoding(encoding)) {
         return Unexpected("Chunk with an unknown mesh encoding");
       }
-      return p::ServerMessage(
-          p::ChunkData{c.request_id(), FromPb(c.key()), c.hash(), c.empty(), c.mesh(), encoding});
+      if (c.key().level() > static_cast<uint32_t>(kMaxLevel)) {
+        return Unexpected("Chunk of level " + std::to_string(c.key().level()) +
+                          "; levels go up to " + std::to_string(kMaxLevel));
+      }
+      if (c.coarser_mask() > kAllNeighbours) {
+        return Unexpected("Chunk with coarser mask " + std::to_string(c.coarser_mask()) +
+                          " beyond the 26 neighbour bits");
+      }
+      return p::ServerMessage(p::ChunkData{c.request_id(), FromPb(c.key()), c.hash(), c.empty(),
+                                           c.mesh(), encoding, c.coarser_mask()});
     }
     case pb::ServerMessage::kComplete: {
       const pb::RegionComplete& c = m.complete();
@@ -196,6 +249,11 @@ Expected<p::ServerMessage> ParseServerMessage(std::string_view payload) {
 }
 
 std::string SerializeServerMessage(const p::ServerMessage& message) {
+  // A chunk with a mask has its field 7 before the mesh (field 6), an order protobuf's
+  // serializer does not write: the frame head's builder writes it, then the mesh.
+  if (const auto* c = std::get_if<p::ChunkData>(&message); c && c->coarser_mask != 0) {
+    return ChunkMessageHead(*c) + c->mesh.str();
+  }
   pb::ServerMessage m;
   struct Visitor {
     pb::ServerMessage* m;
@@ -220,6 +278,7 @@ std::string SerializeServerMessage(const p::ServerMessage& message) {
       l->set_max_connections(w.limits.max_connections);
       out->set_world_name(w.world_name);
       for (MeshEncoding e : w.encodings) out->add_encodings(ToPb(e));
+      out->set_lod_supported(w.lod_supported);
     }
     void operator()(const p::ChunkData& c) const {
       pb::Chunk* out = m->mutable_chunk();
@@ -250,24 +309,11 @@ std::string SerializeServerMessage(const p::ServerMessage& message) {
 }
 
 std::string SerializeChunkFrameHead(const p::ChunkData& chunk) {
-  // Chunk's fields in field-number order, the mesh (field 6) last, as protobuf writes
-  // them: the head ends with the mesh field's tag and length.
-  pb::Chunk fields;
-  FillChunk(chunk, &fields);
-  std::string chunk_head = fields.SerializeAsString();
-  const size_t mesh = chunk.mesh.size();
-  if (mesh > 0) {
-    chunk_head.push_back(static_cast<char>((6 << 3) | 2));  // field 6, length-delimited
-    AppendVarint(mesh, &chunk_head);
-  }
-  const size_t chunk_size = chunk_head.size() + mesh;
-  const size_t message_size = 1 + VarintSize(chunk_size) + chunk_size;  // ServerMessage.chunk
+  const std::string message_head = ChunkMessageHead(chunk);
   std::string head;
-  head.reserve(16 + chunk_head.size());
-  AppendVarint(message_size, &head);
-  head.push_back(static_cast<char>((2 << 3) | 2));  // ServerMessage field 2, length-delimited
-  AppendVarint(chunk_size, &head);
-  head += chunk_head;
+  head.reserve(8 + message_head.size());
+  AppendVarint(message_head.size() + chunk.mesh.size(), &head);
+  head += message_head;
   return head;
 }
 

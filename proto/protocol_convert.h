@@ -3,8 +3,17 @@
 //
 // Parsing is structural only (a parsable message with a kind set); the values are
 // checked by whoever acts on them (the server's request handler: coordinates, ids,
-// counts). Payloads are untrusted: a failure returns the reason ("not a parsable
-// ClientMessage", "Chunk with an unknown mesh encoding", ...).
+// counts, levels and masks, so that a bad one gets its request's BAD_REGION). Payloads
+// are untrusted: a failure returns the reason ("not a parsable ClientMessage", "Chunk
+// with an unknown mesh encoding", ...). Two bounds apply while parsing: a key's level
+// above kMaxLevel reads as kMaxLevel + 1 (protocol/messages.h), and at most kMaxLevel + 1
+// of a LodPolicy's level starts are read (more are refused by CheckLodPolicy anyway). A
+// Chunk (what a client acts on directly) must have level <= kMaxLevel and coarser_mask
+// <= kAllNeighbours, else the parse fails.
+//
+// Chunk frames: SerializeServerMessage and SerializeChunkFrameHead write a Chunk's
+// coarser_mask (field 7) before its mesh (field 6), so both give the same bytes; a mask
+// of 0 is left out, so level-0 frames are those of protobuf's own serializer.
 //
 // Thread safety: pure functions.
 #pragma once

@@ -33,10 +33,12 @@ struct CachedChunk {
   std::string bytes;  // the chunk in `encoding`, sent as they are
 };
 
-// What one Get asks for.
+// What one Get asks for: a chunk's bytes are a function of its key (level included) and
+// its coarser mask (coarse_band.h), so both are part of the key.
 struct CacheKey {
   ChunkKey chunk;
   MeshEncoding encoding = MeshEncoding::kRaw;
+  uint32_t coarser_mask = 0;  // chunk_key.h's neighbour bits
   friend auto operator<=>(const CacheKey&, const CacheKey&) = default;
 };
 

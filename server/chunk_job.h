@@ -28,6 +28,9 @@ struct ChunkJob {
   // skipped because `cancelled` was set before it started (or the source stopped).
   ChunkCache::Done done;
   MeshEncoding encoding = MeshEncoding::kRaw;  // the wire bytes wanted
+  // The coarser neighbours the chunk is made for (chunk_key.h's bits; 0 at level 0 of a
+  // plain region): with the key, what the bytes are a function of.
+  uint32_t coarser_mask = 0;
 };
 
 class ChunkSource {

@@ -119,12 +119,12 @@ void RequestHandler::OnRegion(const p::RegionRequest& request) {
   Request r;
   r.serial = next_serial_++;
   r.focus = chunks.focus;
-  r.keys = std::move(chunks.keys);
-  for (const p::HeldChunk& h : request.held) r.held[h.key] = h.hash;
+  r.chunks = std::move(chunks.chunks);
+  for (const p::HeldChunk& h : request.held) r.held[{h.key, h.coarser_mask}] = h.hash;
   r.cancelled = std::make_shared<std::atomic<bool>>(false);
   r.accepted = std::chrono::steady_clock::now();
-  spdlog::debug("connection {}: request {} for {} chunks ({} held)", connection_, id, r.keys.size(),
-                r.held.size());
+  spdlog::debug("connection {}: request {} for {} chunks ({} held)", connection_, id,
+                r.chunks.size(), r.held.size());
   requests_.emplace(id, std::move(r));
   if (stats_) stats_->requests.fetch_add(1, std::memory_order_relaxed);
   ++totals_.requests;
@@ -176,7 +176,7 @@ void RequestHandler::Pump() {
     for (size_t n = requests_.size(); n > 0 && CanSubmit(); --n, ++it) {
       if (it == requests_.end()) it = requests_.begin();
       Request& r = it->second;
-      if (r.submitted < r.keys.size()) {
+      if (r.submitted < r.chunks.size()) {
         Submit(it->first, &r);
         any = true;
       }
@@ -193,8 +193,8 @@ void RequestHandler::Flush(Requests::iterator it) {
   for (auto ready = r.ready.find(r.finished); ready != r.ready.end();
        ready = r.ready.find(r.finished)) {
     const CachedChunk& c = *ready->second;
-    const ChunkKey& key = r.keys[r.finished];
-    const auto held = r.held.find(key);
+    const CoverChunk& chunk = r.chunks[r.finished];
+    const auto held = r.held.find({chunk.key, chunk.coarser_mask});
     if (held != r.held.end() && held->second == c.hash) {
       ++r.skipped;
       if (stats_) stats_->chunks_skipped.fetch_add(1, std::memory_order_relaxed);
@@ -203,7 +203,8 @@ void RequestHandler::Flush(Requests::iterator it) {
       if (Congested()) break;
       // The message shares the cached bytes (an aliasing pointer keeps the entry alive).
       p::SharedBytes mesh(std::shared_ptr<const std::string>(ready->second, &c.bytes));
-      output_->Send(p::ChunkData{it->first, key, c.hash, c.empty, std::move(mesh), c.encoding});
+      output_->Send(p::ChunkData{it->first, chunk.key, c.hash, c.empty, std::move(mesh), c.encoding,
+                                 chunk.coarser_mask});
       if (stats_ && r.sent == 0) {
         stats_->first_chunk_latency.Observe(SecondsSince(r.accepted));
       }
@@ -215,7 +216,7 @@ void RequestHandler::Flush(Requests::iterator it) {
     ++r.finished;
     --in_flight_;
   }
-  if (r.finished == r.keys.size()) Finish(it, /*cancelled=*/false);
+  if (r.finished == r.chunks.size()) Finish(it, /*cancelled=*/false);
 }
 
 void RequestHandler::Submit(uint32_t id, Request* r) {
@@ -223,7 +224,8 @@ void RequestHandler::Submit(uint32_t id, Request* r) {
   ++in_flight_;
   next_turn_ = id + 1;
   ChunkJob job;
-  job.key = r->keys[index];
+  job.key = r->chunks[index].key;
+  job.coarser_mask = r->chunks[index].coarser_mask;
   job.encoding = encoding_;
   job.priority = SquaredDistanceToChunkCentre(job.key, r->focus, world_.voxel_size,
                                               static_cast<int>(world_.chunk_size));
@@ -248,11 +250,11 @@ void RequestHandler::Finish(Requests::iterator it, bool cancelled) {
               {"request", it->first},
               {"cancelled", cancelled},
               {"seconds", seconds},
-              {"chunks", r.keys.size()},
+              {"chunks", r.chunks.size()},
               {"sent", r.sent},
               {"skipped", r.skipped}});
   }
-  output_->Send(p::RegionComplete{it->first, static_cast<uint32_t>(r.keys.size()), r.sent,
+  output_->Send(p::RegionComplete{it->first, static_cast<uint32_t>(r.chunks.size()), r.sent,
                                   r.skipped, cancelled});
   Drop(it);
 }

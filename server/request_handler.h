@@ -18,10 +18,12 @@
 //    request (or refuses it) and no RegionComplete follows; DUPLICATE_REQUEST,
 //    UNKNOWN_REQUEST, ALREADY_HANDSHAKEN and BAD_MESSAGE after the handshake reject one
 //    message and leave open requests alone.
-//  - An accepted request's chunks (common/chunk/region.h) are sent strictly nearest-first
-//    to the focus (default: the region's centre), then RegionComplete. A chunk the
-//    client holds with the current hash is not sent but counted in chunks_skipped (its
-//    hash is known only once the chunk is in the cache, so it may be generated first).
+//  - An accepted request's chunks (common/chunk/region.h; with levels of detail a cover,
+//    each chunk with its coarser mask) are sent strictly nearest-first to the focus
+//    (default: the region's centre), then RegionComplete. A chunk the client holds with
+//    the same key (level included), coarser mask and the current hash is not sent but
+//    counted in chunks_skipped (its hash is known only once the chunk is in the cache,
+//    so it may be generated first).
 //  - Cancel: the request's queued work is dropped and RegionComplete{cancelled} sent; a
 //    Cancel of an id that is not open is UNKNOWN_REQUEST (not fatal).
 //  - Ping: Pong with the same nonce.
@@ -45,11 +47,13 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <glm/vec3.hpp>
 
 #include "common/chunk/chunk_key.h"
+#include "common/chunk/lod_cover.h"
 #include "common/protocol/messages.h"
 #include "server/chunk_job.h"
 #include "server/server_config.h"
@@ -119,12 +123,12 @@ class RequestHandler {
 
  private:
   struct Request {
-    uint64_t serial = 0;         // tells a reused id's callbacks from the old ones
-    std::vector<ChunkKey> keys;  // nearest first
+    uint64_t serial = 0;             // tells a reused id's callbacks from the old ones
+    std::vector<CoverChunk> chunks;  // nearest first
     glm::dvec3 focus{0.0};
-    std::map<ChunkKey, uint64_t> held;
-    size_t submitted = 0;  // keys[0, submitted) were submitted
-    size_t finished = 0;   // keys[0, finished) were sent or skipped
+    std::map<std::pair<ChunkKey, uint32_t>, uint64_t> held;  // (key, coarser mask) -> hash
+    size_t submitted = 0;                                    // chunks[0, submitted) were submitted
+    size_t finished = 0;  // chunks[0, finished) were sent or skipped
     std::map<size_t, std::shared_ptr<const CachedChunk>> ready;  // arrived, not yet sent
     uint32_t sent = 0, skipped = 0;
     CancelFlag cancelled;

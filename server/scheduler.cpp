@@ -94,7 +94,7 @@ void Scheduler::Work() {
     for (ChunkJob& j : skipped) j.done(nullptr);
     if (have) {
       running_.fetch_add(1, std::memory_order_relaxed);
-      cache_->Get({job.key, job.encoding}, std::move(job.done));
+      cache_->Get({job.key, job.encoding, job.coarser_mask}, std::move(job.done));
       running_.fetch_sub(1, std::memory_order_relaxed);
     }
   }

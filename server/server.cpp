@@ -43,7 +43,7 @@ CachedChunk Server::MakeEntry(const CacheKey& key) {
   out.encoding = key.encoding;
   for (MeshEncoding other : info_.encodings) {
     if (other == key.encoding) continue;
-    if (auto c = cache_.Peek({key.chunk, other})) {
+    if (auto c = cache_.Peek({key.chunk, other, key.coarser_mask})) {
       Expected<std::string> decoded = DecodeMesh(c->bytes, c->encoding);
       assert(decoded);  // our own bytes
       canonical = *std::move(decoded);
@@ -55,7 +55,7 @@ CachedChunk Server::MakeEntry(const CacheKey& key) {
   }
   std::optional<ChunkStats> generated;
   if (!canonical) {
-    GeneratedChunk g = GenerateChunk(field_, key.chunk);
+    GeneratedChunk g = GenerateChunk(field_, key.chunk, key.coarser_mask);
     out.hash = g.hash;
     out.empty = g.mesh.empty();
     out.triangles = g.mesh.triangles.size();

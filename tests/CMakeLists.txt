@@ -84,7 +84,7 @@ add_subdirectory(cluster)
 # no code with client/ or the server's framing (tests/lifecycle/raw_connection.h).
 add_executable(cave_lifecycle_tests lifecycle/raw_connection.cpp lifecycle/process_probe.cpp
   lifecycle/lifecycle_fixture.cpp lifecycle/cancel_close_test.cpp lifecycle/chaos_test.cpp
-  lifecycle/websocket_test.cpp)
+  lifecycle/websocket_test.cpp lifecycle/lod_request_test.cpp)
 target_link_libraries(cave_lifecycle_tests PRIVATE cave_proto GTest::gtest GTest::gtest_main)
 find_package(nlohmann_json CONFIG REQUIRED)
 target_link_libraries(cave_lifecycle_tests PRIVATE nlohmann_json::nlohmann_json)

@@ -110,7 +110,8 @@ std::vector<ChunkKey> ChunksOfSphere(const glm::dvec3& centre, double radius, do
 
 double SquaredDistanceToChunkCentre(const ChunkKey& key, const glm::dvec3& point, double voxel_size,
                                     int chunk_size) {
-  const double side = voxel_size * chunk_size;
+  // ldexp is exact, and the identity at level 0 (so level-0 orders are unchanged).
+  const double side = std::ldexp(voxel_size * chunk_size, key.level);
   const glm::dvec3 centre = (glm::dvec3(key.x, key.y, key.z) + 0.5) * side;
   const glm::dvec3 d = centre - point;
   return d.x * d.x + d.y * d.y + d.z * d.z;

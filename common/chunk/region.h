@@ -57,7 +57,8 @@ std::vector<ChunkKey> ChunksOfRange(const ChunkRange& range);
 std::vector<ChunkKey> ChunksOfSphere(const glm::dvec3& centre, double radius, double voxel_size,
                                      int chunk_size, const ChunkRange* clip = nullptr);
 
-// Squared distance (metres^2) from `point` to the centre of chunk `key`.
+// Squared distance (metres^2) from `point` to the centre of chunk `key`, at its level
+// (the chunk's side is voxel_size * chunk_size * 2^level).
 double SquaredDistanceToChunkCentre(const ChunkKey& key, const glm::dvec3& point, double voxel_size,
                                     int chunk_size);
 

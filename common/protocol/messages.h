@@ -58,14 +58,21 @@ struct WorldInfo {
   std::string world_name;
   // Mesh encodings the server sends, raw among them (empty from an older server: raw).
   std::vector<MeshEncoding> encodings{};
+  // The world serves level-of-detail requests (LodSupported of its spec,
+  // common/chunk/coarse_band.h); false from an older server.
+  bool lod_supported = false;
 };
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
 #endif
 
+// Levels and masks as read from the wire (proto/protocol_convert.h): a key's level may be
+// anything in 0..kMaxLevel + 1 (every wire level above kMaxLevel reads as kMaxLevel + 1)
+// and a mask any 32 bits; region_chunks.h refuses the bad ones.
 struct HeldChunk {
-  ChunkKey key;
+  ChunkKey key;  // with its level
   uint64_t hash = 0;
+  uint32_t coarser_mask = 0;  // chunk_key.h's neighbour bits
 };
 
 struct RegionRequest {
@@ -78,6 +85,12 @@ struct RegionRequest {
   double radius = 0.0;
   std::optional<glm::dvec3> focus;
   std::vector<HeldChunk> held;
+  // A level-of-detail cover of the region instead of its level-0 chunks: LodPolicy's
+  // level_start (common/chunk/lod_cover.h; the focus is `focus` or the region's centre).
+  std::optional<std::vector<double>> lod;
+  // The explicit form: these keys (with levels) as the cover; replaces the region, so
+  // `kind` is then kNone and `lod` empty. Empty: not used.
+  std::vector<ChunkKey> keys;
 };
 
 struct Cancel {
@@ -125,6 +138,10 @@ struct ChunkData {
   bool empty = false;
   SharedBytes mesh;  // the chunk in `encoding` (common/chunk/chunk_codec.h)
   MeshEncoding encoding = MeshEncoding::kRaw;
+  // The coarser neighbours the chunk was made for (chunk_key.h's neighbour bits; 0 at
+  // level 0 of a plain region). Parsed chunks have level <= kMaxLevel and mask <=
+  // kAllNeighbours.
+  uint32_t coarser_mask = 0;
 };
 
 struct RegionComplete {

@@ -18,6 +18,22 @@
 //    enumerating it) and at most max_chunks held entries (TOO_MANY_CHUNKS).
 //  - The chunks are ordered nearest-first to the focus (default: the region's centre),
 //    ties by key (SortNearestFirst).
+//  - Held entries: levels in 0..kMaxLevel and coarser masks within kAllNeighbours, else
+//    BAD_REGION.
+//
+// Levels of detail (protocol.proto's RegionRequest states the same): a request with a
+// LOD policy or explicit keys needs world.lod_supported (else BAD_REGION, saying so).
+//  - With a policy (request.lod): the cover (common/chunk/lod_cover.h LodCover) of the
+//    chunk range of the region's bounding box clipped to the world, with its coarser
+//    masks and in its order (nearest-first to the focus by chunk centre, ties by key).
+//    A bad policy is BAD_REGION; a cover over max_chunks chunks TOO_MANY_CHUNKS (its
+//    work is bounded by max_chunks, not by the region).
+//  - With keys (request.keys): no box, sphere or policy may be given (BAD_REGION); at
+//    most max_chunks keys (TOO_MANY_CHUNKS); every level in 0..kMaxLevel and every key's
+//    box within the world's reach (BAD_REGION); CoverOfKeys must accept them as a cover
+//    (no overlap or repeat, 2:1 balance; else BAD_REGION). Not clipped. Ordered
+//    nearest-first to the focus (default: the centre of the keys' bounding box).
+// A plain request (neither) answers level-0 chunks with mask 0, as before levels existed.
 //
 // Thread safety: pure function.
 #pragma once
@@ -29,6 +45,7 @@
 #include <glm/vec3.hpp>
 
 #include "common/chunk/chunk_key.h"
+#include "common/chunk/lod_cover.h"
 #include "common/protocol/messages.h"
 
 namespace cave::protocol {
@@ -42,10 +59,13 @@ struct RegionChunks {
   // `message` saying why (for people).
   ErrorCode error = ErrorCode::kUnspecified;
   std::string message;
-  std::vector<ChunkKey> keys;  // nearest-first to `focus`
+  // The answer: each chunk's key (with level) and coarser mask, nearest-first to `focus`.
+  std::vector<CoverChunk> chunks;
   glm::dvec3 focus{0.0};
 
   bool ok() const { return error == ErrorCode::kUnspecified; }
+  // The chunks' keys, in the same order.
+  std::vector<ChunkKey> Keys() const;
 };
 
 // The chunk set of `request` in `world` under a limit of `max_chunks` (> 0) chunks and

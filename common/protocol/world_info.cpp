@@ -1,5 +1,7 @@
 #include "common/protocol/world_info.h"
 
+#include "common/chunk/coarse_band.h"
+
 namespace cave::protocol {
 
 WorldInfo DescribeWorld(const World& world) {
@@ -13,6 +15,7 @@ WorldInfo DescribeWorld(const World& world) {
   info.bounds_max = world.bounds().hi;
   info.spawn = world.spawn();
   info.world_name = spec.name;
+  info.lod_supported = static_cast<bool>(LodSupported(spec));
   return info;
 }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include <set>
 
@@ -590,6 +591,51 @@ TEST(RequestHandlerEncoding, AnEncodingTheServerDoesNotOfferFallsBackToRaw) {
   handler.OnMessage(Box(1, glm::dvec3(1), glm::dvec3(2)));
   ASSERT_EQ(source.jobs.size(), 1u);
   EXPECT_EQ(source.jobs[0].encoding, MeshEncoding::kRaw);
+}
+
+// Levels of detail: the jobs and the chunks carry each cover chunk's coarser mask, and a
+// held chunk is skipped only with its key, mask and hash.
+TEST(RequestHandlerLod, CoverChunksCarryTheirMasksAndHeldOnesNeedTheirMask) {
+  p::WorldInfo world = TestWorld();
+  world.lod_supported = true;
+  const ServerConfig config = TestConfig();
+  FakeSource source;
+  FakeOutput out;
+  FakeStrand strand;
+  RequestHandler handler(config, world, 1, &source, &out, strand.poster(), nullptr);
+  handler.OnMessage(p::Hello{});
+  // A level-1 chunk and the eight level-0 chunks of the level-1 cell beside it on +x.
+  p::RegionRequest r;
+  r.request_id = 1;
+  r.kind = p::RegionRequest::Kind::kNone;
+  r.keys.push_back({0, 0, 0, 1});
+  for (int i = 0; i < 8; ++i) r.keys.push_back({2 + (i & 1), (i >> 1) & 1, i >> 2});
+  const Expected<std::vector<CoverChunk>> cover = CoverOfKeys(r.keys);
+  ASSERT_TRUE(cover) << cover.error();
+  std::map<ChunkKey, uint32_t> masks;
+  for (const CoverChunk& c : *cover) masks[c.key] = c.coarser_mask;
+  const ChunkKey beside(2, 0, 0);  // touches the level-1 chunk
+  ASSERT_NE(masks[beside], 0u);
+  r.held.push_back({beside, 100, masks[beside] ^ 1});            // same hash, another mask: sent
+  r.held.push_back({{3, 1, 1}, 100, masks[ChunkKey(3, 1, 1)]});  // all three match: skipped
+  handler.OnMessage(r);
+  for (int round = 0; round < 20 && !source.jobs.empty(); ++round) {
+    for (const ChunkJob& job : source.jobs) {
+      EXPECT_EQ(job.coarser_mask, masks.at(job.key)) << job.key.ToString();
+    }
+    while (!source.jobs.empty()) source.Complete(0, 100);
+    strand.Run();
+  }
+  const auto chunks = out.All<p::ChunkData>();
+  ASSERT_EQ(chunks.size(), 8u);
+  for (const p::ChunkData& c : chunks) {
+    EXPECT_EQ(c.coarser_mask, masks.at(c.key)) << c.key.ToString();
+    EXPECT_NE(c.key, ChunkKey(3, 1, 1));
+  }
+  const auto done = out.All<p::RegionComplete>();
+  ASSERT_EQ(done.size(), 1u);
+  EXPECT_EQ(done[0].chunks_total, 9u);
+  EXPECT_EQ(done[0].chunks_skipped, 1u);
 }
 
 }  // namespace
