@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -55,6 +57,25 @@ struct FetchOptions {
   RegionOutputPaths outputs;
 };
 
+// "1,2.5,40" as numbers; fails naming `flag` if an entry is empty, not a number or not
+// finite.
+Expected<std::vector<double>> ParseNumberList(const std::string& text, const std::string& flag) {
+  std::vector<double> out;
+  size_t begin = 0;
+  for (;;) {
+    const size_t end = std::min(text.find(',', begin), text.size());
+    const std::string item = text.substr(begin, end - begin);
+    char* stop = nullptr;
+    const double v = std::strtod(item.c_str(), &stop);
+    if (item.empty() || stop != item.c_str() + item.size() || !std::isfinite(v)) {
+      return Unexpected(flag + " takes comma-separated finite numbers, got '" + text + "'");
+    }
+    out.push_back(v);
+    if (end == text.size()) return out;
+    begin = end + 1;
+  }
+}
+
 // The options of argv[first..argc), or std::nullopt when --help was asked for (and
 // printed); fails with the reason for bad arguments.
 Expected<std::optional<FetchOptions>> ParseOptions(int argc, char** argv, int first) {
@@ -65,6 +86,12 @@ Expected<std::optional<FetchOptions>> ParseOptions(int argc, char** argv, int fi
   AddOutputFlags(&args, "write statistics and the chunk hashes as JSON");
   args.AddValue("timeout", "seconds to wait for the connection and for each message (30)");
   args.AddValue("encoding", "mesh encoding to ask for: meshopt (default) or raw");
+  args.AddValue("lod",
+                "D1,D2,...: a level-of-detail cover; level i may begin Di metres from "
+                "the focus");
+  args.AddValue("focus",
+                "X,Y,Z: the point streamed from, nearest first (default: the "
+                "region's centre)");
   args.AddSwitch("quiet", "print nothing but errors");
   args.AddSwitch("help", "show this help");
   if (Status parsed = args.Parse(static_cast<int>(split->rest.size()), split->rest.data(), 1);
@@ -100,6 +127,17 @@ Expected<std::optional<FetchOptions>> ParseOptions(int argc, char** argv, int fi
   if (!encoding) return Unexpected(encoding.error());
   o.encoding = *encoding;
   o.outputs = OutputPathsOf(args);
+  if (const auto lod = args.Value("lod")) {
+    Expected<std::vector<double>> starts = ParseNumberList(*lod, "--lod");
+    if (!starts) return Unexpected(starts.error());
+    o.request.lod = *std::move(starts);
+  }
+  if (const auto focus = args.Value("focus")) {
+    Expected<std::vector<double>> xyz = ParseNumberList(*focus, "--focus");
+    if (!xyz) return Unexpected(xyz.error());
+    if (xyz->size() != 3) return Unexpected("--focus takes X,Y,Z");
+    o.request.focus = glm::dvec3((*xyz)[0], (*xyz)[1], (*xyz)[2]);
+  }
   return std::optional<FetchOptions>(std::move(o));
 }
 
@@ -128,6 +166,7 @@ nlohmann::ordered_json StreamStats(const FetchOptions& o, const FetchStream& fet
   j["seconds_to_first_chunk"] = fetch.seconds_to_first_chunk();
   j["hash_failures"] = fetch.hash_failures();
   j["errors"] = fetch.errors();
+  if (o.request.lod) j["lod"] = *o.request.lod;
   return j;
 }
 
@@ -163,6 +202,11 @@ int RunFetchCommand(int argc, char** argv, int first) {
   std::sort(keys.begin(), keys.end());
   const bool streamed = fetch.Stream(o.request, &*receiver);
   client.Close();
+  // Chunks per level of what arrived (a plain region: all level 0).
+  std::map<int, uint64_t> levels;
+  for (const ChunkKey& k : keys) {
+    if (fetch.mesh(k) != nullptr) ++levels[k.level];
+  }
   const double stream_seconds = SecondsSince(start);
   fetch.EndProgress();
 
@@ -187,6 +231,14 @@ int RunFetchCommand(int argc, char** argv, int first) {
         fetch.seconds_to_first_chunk(), fetch.encodings().c_str(), 1e3 * fetch.decode_seconds(),
         DecodeRate(fetch.canonical_bytes(), fetch.decode_seconds()),
         ValidationSummary(region.report, streamed).c_str());
+    if (o.request.lod) {
+      std::string text;
+      for (const auto& [level, n] : levels) {
+        text +=
+            (text.empty() ? "" : ", ") + std::to_string(n) + " of level " + std::to_string(level);
+      }
+      std::printf("  levels: %s\n", text.empty() ? "none" : text.c_str());
+    }
   }
   int status = ok ? 0 : 1;
   // A mesh and picture only of a complete region: a partial one would pass for a result.
@@ -199,6 +251,9 @@ int RunFetchCommand(int argc, char** argv, int first) {
     nlohmann::ordered_json j =
         StreamStats(o, fetch, client, keys.size(), per_triangle, ok, seconds);
     AddRegionStats(region, &j);
+    nlohmann::ordered_json per_level = nlohmann::ordered_json::object();
+    for (const auto& [level, n] : levels) per_level[std::to_string(level)] = n;
+    j["levels"] = per_level;
     if (Status written = WriteJsonFile(*o.outputs.stats, j); !written)
       status = Failure(written.error());
   }

@@ -2,7 +2,13 @@
 // chunk, weld and validate the region and write it; exits non-zero if anything fails.
 //
 //   cave-client fetch --server HOST:PORT (--box X0 Y0 Z0 X1 Y1 Z1 | --sphere X Y Z R)
+//                     [--lod D1,D2,...] [--focus X,Y,Z]
 //                     [--out FILE.ply] [--png FILE] [--stats FILE.json] [--timeout S]
+//
+// --lod asks for a level-of-detail cover of the region (common/chunk/lod_cover.h): level
+// i + 1 may begin D(i+1) metres from the focus (--focus, default the region's centre).
+// The cover's chunks, of mixed levels and each with its coarser mask, are checked,
+// welded and validated like a plain region's; the report counts the chunks per level.
 //
 // One connection, one Hello, one RegionRequest, streamed by FetchStream (fetch_stream.h).
 // Every message is judged by the request's RegionReceiver, the checks every client
