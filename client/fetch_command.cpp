@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
 #include <map>
 #include <optional>
 #include <string>
@@ -57,25 +56,6 @@ struct FetchOptions {
   RegionOutputPaths outputs;
 };
 
-// "1,2.5,40" as numbers; fails naming `flag` if an entry is empty, not a number or not
-// finite.
-Expected<std::vector<double>> ParseNumberList(const std::string& text, const std::string& flag) {
-  std::vector<double> out;
-  size_t begin = 0;
-  for (;;) {
-    const size_t end = std::min(text.find(',', begin), text.size());
-    const std::string item = text.substr(begin, end - begin);
-    char* stop = nullptr;
-    const double v = std::strtod(item.c_str(), &stop);
-    if (item.empty() || stop != item.c_str() + item.size() || !std::isfinite(v)) {
-      return Unexpected(flag + " takes comma-separated finite numbers, got '" + text + "'");
-    }
-    out.push_back(v);
-    if (end == text.size()) return out;
-    begin = end + 1;
-  }
-}
-
 // The options of argv[first..argc), or std::nullopt when --help was asked for (and
 // printed); fails with the reason for bad arguments.
 Expected<std::optional<FetchOptions>> ParseOptions(int argc, char** argv, int first) {
@@ -86,12 +66,7 @@ Expected<std::optional<FetchOptions>> ParseOptions(int argc, char** argv, int fi
   AddOutputFlags(&args, "write statistics and the chunk hashes as JSON");
   args.AddValue("timeout", "seconds to wait for the connection and for each message (30)");
   args.AddValue("encoding", "mesh encoding to ask for: meshopt (default) or raw");
-  args.AddValue("lod",
-                "D1,D2,...: a level-of-detail cover; level i may begin Di metres from "
-                "the focus");
-  args.AddValue("focus",
-                "X,Y,Z: the point streamed from, nearest first (default: the "
-                "region's centre)");
+  AddLodFlags(&args);
   args.AddSwitch("quiet", "print nothing but errors");
   args.AddSwitch("help", "show this help");
   if (Status parsed = args.Parse(static_cast<int>(split->rest.size()), split->rest.data(), 1);
@@ -127,17 +102,7 @@ Expected<std::optional<FetchOptions>> ParseOptions(int argc, char** argv, int fi
   if (!encoding) return Unexpected(encoding.error());
   o.encoding = *encoding;
   o.outputs = OutputPathsOf(args);
-  if (const auto lod = args.Value("lod")) {
-    Expected<std::vector<double>> starts = ParseNumberList(*lod, "--lod");
-    if (!starts) return Unexpected(starts.error());
-    o.request.lod = *std::move(starts);
-  }
-  if (const auto focus = args.Value("focus")) {
-    Expected<std::vector<double>> xyz = ParseNumberList(*focus, "--focus");
-    if (!xyz) return Unexpected(xyz.error());
-    if (xyz->size() != 3) return Unexpected("--focus takes X,Y,Z");
-    o.request.focus = glm::dvec3((*xyz)[0], (*xyz)[1], (*xyz)[2]);
-  }
+  if (Status lod = ReadLodFlags(args, &o.request); !lod) return Unexpected(lod.error());
   return std::optional<FetchOptions>(std::move(o));
 }
 

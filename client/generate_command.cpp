@@ -52,6 +52,7 @@ Expected<std::optional<GenerateOptions>> ParseOptions(int argc, char** argv, int
   CliArgs args;
   args.AddValue("world", "default | FILE (a WorldSpec in protobuf text format) (default)");
   args.AddValue("threads", "worker threads, 1..256 (hardware concurrency)");
+  AddLodFlags(&args);
   AddOutputFlags(&args, "write statistics as JSON");
   args.AddSwitch("quiet", "print nothing but errors");
   args.AddSwitch("help", "show this help");
@@ -78,6 +79,7 @@ Expected<std::optional<GenerateOptions>> ParseOptions(int argc, char** argv, int
   if (o.threads < 1 || o.threads > 256) return Unexpected("--threads must be between 1 and 256");
   o.quiet = args.Has("quiet");
   o.outputs = OutputPathsOf(args);
+  if (Status lod = ReadLodFlags(args, &o.request); !lod) return Unexpected(lod.error());
   return std::optional<GenerateOptions>(std::move(o));
 }
 
@@ -128,8 +130,10 @@ int RunGenerateCommand(int argc, char** argv, int first) {
   const protocol::WorldInfo info = protocol::DescribeWorld(*world);
   protocol::RegionChunks region_keys = protocol::ChunksOfRequest(o.request, info, kMaxChunks);
   if (!region_keys.ok()) return Usage(region_keys.message);
-  std::vector<ChunkKey> keys = region_keys.Keys();
-  std::sort(keys.begin(), keys.end());
+  // In key order (as fetch welds them), each with its coarser mask (0 without --lod).
+  std::vector<CoverChunk> keys = std::move(region_keys.chunks);
+  std::sort(keys.begin(), keys.end(),
+            [](const CoverChunk& a, const CoverChunk& b) { return a.key < b.key; });
 
   const auto start = std::chrono::steady_clock::now();
   const GeneratedRegion generated = GenerateRegion(field, keys, o.threads, !o.quiet);

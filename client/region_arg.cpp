@@ -1,7 +1,11 @@
 #include "client/region_arg.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <glm/common.hpp>
 
@@ -67,6 +71,52 @@ p::RegionRequest RequestOf(const RegionArg& region, uint32_t id) {
     request.radius = v[3];
   }
   return request;
+}
+
+namespace {
+
+// "1,2.5,40" as numbers; fails naming `flag` if an entry is empty, not a number or not
+// finite.
+Expected<std::vector<double>> ParseNumberList(const std::string& text, const std::string& flag) {
+  std::vector<double> out;
+  size_t begin = 0;
+  for (;;) {
+    const size_t end = std::min(text.find(',', begin), text.size());
+    const std::string item = text.substr(begin, end - begin);
+    char* stop = nullptr;
+    const double v = std::strtod(item.c_str(), &stop);
+    if (item.empty() || stop != item.c_str() + item.size() || !std::isfinite(v)) {
+      return Unexpected(flag + " takes comma-separated finite numbers, got '" + text + "'");
+    }
+    out.push_back(v);
+    if (end == text.size()) return out;
+    begin = end + 1;
+  }
+}
+
+}  // namespace
+
+void AddLodFlags(CliArgs* args) {
+  args->AddValue("lod",
+                 "D1,D2,...: a level-of-detail cover; level i may begin Di metres from the focus");
+  args->AddValue("focus",
+                 "X,Y,Z: the point the chunks are nearest-first to and the levels "
+                 "are measured from (default: the region's centre)");
+}
+
+Status ReadLodFlags(const CliArgs& args, p::RegionRequest* request) {
+  if (const auto lod = args.Value("lod")) {
+    Expected<std::vector<double>> starts = ParseNumberList(*lod, "--lod");
+    if (!starts) return Unexpected(starts.error());
+    request->lod = *std::move(starts);
+  }
+  if (const auto focus = args.Value("focus")) {
+    Expected<std::vector<double>> xyz = ParseNumberList(*focus, "--focus");
+    if (!xyz) return Unexpected(xyz.error());
+    if (xyz->size() != 3) return Unexpected("--focus takes X,Y,Z");
+    request->focus = glm::dvec3((*xyz)[0], (*xyz)[1], (*xyz)[2]);
+  }
+  return OkStatus();
 }
 
 glm::dvec3 InsideOf(const p::RegionRequest& request) {

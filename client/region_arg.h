@@ -12,6 +12,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "client/cli_args.h"
 #include "common/base/expected.h"
 #include "common/protocol/messages.h"
 
@@ -41,5 +42,14 @@ protocol::RegionRequest RequestOf(const RegionArg& region, uint32_t id);
 
 // A point inside the region, for pictures: the focus if set, else the region's centre.
 glm::dvec3 InsideOf(const protocol::RegionRequest& request);
+
+// The level-of-detail flags `fetch` and `generate` share: `--lod D1,D2,...` (a cover,
+// level i from Di metres of the focus: RegionRequest.lod) and `--focus X,Y,Z` (metres).
+// AddLodFlags declares them; ReadLodFlags sets request->lod and request->focus from the
+// parsed `args`, failing with the reason for a list that is not comma-separated finite
+// numbers (or a focus of other than three). The policy itself is checked by the shared
+// rule (region_chunks.h), as the server checks it.
+void AddLodFlags(CliArgs* args);
+Status ReadLodFlags(const CliArgs& args, protocol::RegionRequest* request);
 
 }  // namespace cave

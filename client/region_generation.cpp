@@ -12,6 +12,14 @@ namespace cave {
 
 GeneratedRegion GenerateRegion(const WorldField& field, const std::vector<ChunkKey>& keys,
                                int threads, bool progress) {
+  std::vector<CoverChunk> chunks;
+  chunks.reserve(keys.size());
+  for (const ChunkKey& k : keys) chunks.push_back({k, 0});
+  return GenerateRegion(field, chunks, threads, progress);
+}
+
+GeneratedRegion GenerateRegion(const WorldField& field, const std::vector<CoverChunk>& keys,
+                               int threads, bool progress) {
   assert(threads >= 1);
   const auto start = std::chrono::steady_clock::now();
   GeneratedRegion out;
@@ -23,7 +31,7 @@ GeneratedRegion GenerateRegion(const WorldField& field, const std::vector<ChunkK
   for (int t = 0; t < threads; ++t) {
     pool.emplace_back([&] {
       for (size_t i = next++; i < keys.size(); i = next++) {
-        out.chunks[i] = GenerateChunk(field, keys[i]);
+        out.chunks[i] = GenerateChunk(field, keys[i].key, keys[i].coarser_mask);
         ++done;
       }
       const auto now = std::chrono::steady_clock::now();

@@ -10,6 +10,7 @@
 
 #include "common/chunk/chunk_generator.h"
 #include "common/chunk/chunk_key.h"
+#include "common/chunk/lod_cover.h"
 #include "common/world/world_field.h"
 
 namespace cave {
@@ -23,6 +24,9 @@ struct GeneratedRegion {
 // Generates `keys` on `threads` (>= 1, asserted) threads; `progress`: a line on stderr
 // redrawn every 200 ms.
 GeneratedRegion GenerateRegion(const WorldField& field, const std::vector<ChunkKey>& keys,
+                               int threads, bool progress);
+// The same for the chunks of a cover, each made for its coarser mask (lod_cover.h).
+GeneratedRegion GenerateRegion(const WorldField& field, const std::vector<CoverChunk>& chunks,
                                int threads, bool progress);
 
 // The sums over `chunks` of the figures --stats reports (classification counts, components

@@ -1,7 +1,9 @@
 // Levels of detail end to end against the real cave-server: `cave-client fetch --lod`
-// of the default world around spawn gets a cover of several levels that welds seamless,
-// and held cover chunks are skipped only with their coarser mask.
+// of the default world around spawn gets a cover of several levels that welds seamless
+// and equals `generate --lod` chunk by chunk, and held cover chunks are skipped only with
+// their coarser mask.
 #include <cstdint>
+#include <cstdio>
 #include <set>
 #include <string>
 #include <vector>
@@ -47,6 +49,39 @@ TEST(FetchLodTest, ACoverAroundSpawnIsSeamlessAndOfSeveralLevels) {
   ASSERT_TRUE(f.stats["levels"].is_object()) << f.stats.dump();
   EXPECT_GE(f.stats["levels"].size(), 2u) << f.stats["levels"].dump();
   EXPECT_TRUE(f.stats["levels"].contains("0")) << f.stats["levels"].dump();
+}
+
+TEST(FetchLodTest, AFetchedCoverEqualsTheOfflineGenerateChunkByChunk) {
+  ServerProcess server;
+  std::string error;
+  ASSERT_TRUE(server.Start({"--threads", "2"}, &error)) << error;
+  StreamClient probe;
+  const std::optional<p::WorldInfo> info = ConnectAndHello(&probe, server.port(), &error);
+  ASSERT_TRUE(info) << error;
+  probe.Close();
+  const glm::dvec3 half(kHalfWidth, kHalfHeight, kHalfWidth);
+  const glm::dvec3 lo = info->spawn - half, hi = info->spawn + half;
+  const std::vector<std::string> lod = {
+      "--lod", Num(kLevelStarts[0]) + "," + Num(kLevelStarts[1]), "--focus",
+      Num(info->spawn.x) + "," + Num(info->spawn.y) + "," + Num(info->spawn.z)};
+  const FetchRun fetch = RunFetch(server.address(), lo, hi, "fetch", lod, milliseconds(240000));
+  ASSERT_EQ(fetch.exit_code, 0) << fetch.err;
+
+  const std::string gen_json = TestFile("generate.json");
+  std::remove(gen_json.c_str());
+  std::vector<std::string> argv = {
+      CAVE_CLIENT_BIN, "generate", "--box",     Num(lo.x), Num(lo.y), Num(lo.z), Num(hi.x),
+      Num(hi.y),       Num(hi.z),  "--threads", "2",       "--stats", gen_json,  "--quiet"};
+  argv.insert(argv.end(), lod.begin(), lod.end());
+  const ProgramResult gen = RunProgram(argv, milliseconds(240000), TestFile("generate.err"));
+  ASSERT_EQ(gen.exit_code, 0) << gen.err;
+  const nlohmann::json gen_stats = nlohmann::json::parse(ReadFile(gen_json), nullptr, false);
+  ASSERT_TRUE(gen_stats.is_object());
+  // The same keys (levels in the names: "x,y,z@l") with the same hashes, so the server
+  // made every chunk for the mask the shared rule gives it.
+  ASSERT_GT(fetch.stats["chunk_hashes"].size(), 0u);
+  EXPECT_EQ(fetch.stats["chunk_hashes"], gen_stats["chunk_hashes"]);
+  EXPECT_TRUE(gen_stats["seamless"].get<bool>());
 }
 
 TEST(FetchLodTest, HeldCoverChunksAreSkippedOnlyWithTheirMask) {

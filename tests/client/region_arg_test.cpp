@@ -74,5 +74,42 @@ TEST(RegionArgTest, RefusesMalformedRegionsWithAReason) {
       "give one --box");
 }
 
+// --lod and --focus: comma-separated finite numbers into the request; anything else is
+// refused with the flag's name.
+Expected<p::RegionRequest> WithLodFlags(std::vector<std::string> args) {
+  CliArgs flags;
+  AddLodFlags(&flags);
+  args.insert(args.begin(), "prog");
+  std::vector<char*> argv = Argv(args);
+  if (Status parsed = flags.Parse(static_cast<int>(argv.size()), argv.data(), 1); !parsed) {
+    return Unexpected(parsed.error());
+  }
+  p::RegionRequest request;
+  if (Status read = ReadLodFlags(flags, &request); !read) return Unexpected(read.error());
+  return request;
+}
+
+TEST(RegionArgTest, LodFlagsFillThePolicyAndTheFocus) {
+  const Expected<p::RegionRequest> r = WithLodFlags({"--lod", "20,40.5,1e3", "--focus", "1,-2,3"});
+  ASSERT_TRUE(r) << r.error();
+  ASSERT_TRUE(r->lod);
+  EXPECT_EQ(*r->lod, (std::vector<double>{20, 40.5, 1000}));
+  EXPECT_EQ(r->focus, glm::dvec3(1, -2, 3));
+  const Expected<p::RegionRequest> none = WithLodFlags({});
+  ASSERT_TRUE(none);
+  EXPECT_FALSE(none->lod);
+  EXPECT_FALSE(none->focus);
+  for (const std::vector<std::string>& bad : {std::vector<std::string>{"--lod", "20,,40"},
+                                              {"--lod", "20,x"},
+                                              {"--lod", "inf"},
+                                              {"--lod", ""},
+                                              {"--focus", "1,2"},
+                                              {"--focus", "1,2,nan"}}) {
+    const Expected<p::RegionRequest> refused = WithLodFlags(bad);
+    ASSERT_FALSE(refused) << bad[0] << " " << bad[1];
+    EXPECT_NE(refused.error().find(bad[0]), std::string::npos) << refused.error();
+  }
+}
+
 }  // namespace
 }  // namespace cave
