@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -65,6 +66,7 @@ Expected<std::optional<FetchOptions>> ParseOptions(int argc, char** argv, int fi
   AddOutputFlags(&args, "write statistics and the chunk hashes as JSON");
   args.AddValue("timeout", "seconds to wait for the connection and for each message (30)");
   args.AddValue("encoding", "mesh encoding to ask for: meshopt (default) or raw");
+  AddLodFlags(&args);
   args.AddSwitch("quiet", "print nothing but errors");
   args.AddSwitch("help", "show this help");
   if (Status parsed = args.Parse(static_cast<int>(split->rest.size()), split->rest.data(), 1);
@@ -102,6 +104,7 @@ Expected<std::optional<FetchOptions>> ParseOptions(int argc, char** argv, int fi
   Expected<RegionOutputPaths> outputs = OutputPathsOf(args);
   if (!outputs) return Unexpected(outputs.error());
   o.outputs = std::move(*outputs);
+  if (Status lod = ReadLodFlags(args, &o.request); !lod) return Unexpected(lod.error());
   return std::optional<FetchOptions>(std::move(o));
 }
 
@@ -130,6 +133,7 @@ nlohmann::ordered_json StreamStats(const FetchOptions& o, const FetchStream& fet
   j["seconds_to_first_chunk"] = fetch.seconds_to_first_chunk();
   j["hash_failures"] = fetch.hash_failures();
   j["errors"] = fetch.errors();
+  if (o.request.lod) j["lod"] = *o.request.lod;
   return j;
 }
 
@@ -165,6 +169,11 @@ int RunFetchCommand(int argc, char** argv, int first) {
   std::sort(keys.begin(), keys.end());
   const bool streamed = fetch.Stream(o.request, &*receiver);
   client.Close();
+  // Chunks per level of what arrived (a plain region: all level 0).
+  std::map<int, uint64_t> levels;
+  for (const ChunkKey& k : keys) {
+    if (fetch.mesh(k) != nullptr) ++levels[k.level];
+  }
   const double stream_seconds = SecondsSince(start);
   fetch.EndProgress();
 
@@ -189,6 +198,14 @@ int RunFetchCommand(int argc, char** argv, int first) {
         fetch.seconds_to_first_chunk(), fetch.encodings().c_str(), 1e3 * fetch.decode_seconds(),
         DecodeRate(fetch.canonical_bytes(), fetch.decode_seconds()),
         ValidationSummary(region.report, streamed).c_str());
+    if (o.request.lod) {
+      std::string text;
+      for (const auto& [level, n] : levels) {
+        text +=
+            (text.empty() ? "" : ", ") + std::to_string(n) + " of level " + std::to_string(level);
+      }
+      std::printf("  levels: %s\n", text.empty() ? "none" : text.c_str());
+    }
   }
   int status = ok ? 0 : 1;
   // A mesh and picture only of a complete region: a partial one would pass for a result.
@@ -201,6 +218,9 @@ int RunFetchCommand(int argc, char** argv, int first) {
     nlohmann::ordered_json j =
         StreamStats(o, fetch, client, keys.size(), per_triangle, ok, seconds);
     AddRegionStats(region, &j);
+    nlohmann::ordered_json per_level = nlohmann::ordered_json::object();
+    for (const auto& [level, n] : levels) per_level[std::to_string(level)] = n;
+    j["levels"] = per_level;
     if (Status written = WriteJsonFile(*o.outputs.stats, j); !written)
       status = Failure(written.error());
   }

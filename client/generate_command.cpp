@@ -19,7 +19,6 @@
 #include "client/region_output.h"
 #include "common/chunk/chunk_codec.h"
 #include "common/chunk/chunk_generator.h"
-#include "common/chunk/coarse_band.h"
 #include "common/chunk/lod_cover.h"
 #include "common/protocol/region_chunks.h"
 #include "common/protocol/world_info.h"
@@ -42,29 +41,9 @@ int Failure(const std::string& message) {
   return 1;
 }
 
-// "1.5,2,3" -> {1.5, 2, 3}; fails naming `flag` on an empty item or one that is not a
-// finite number.
-Expected<std::vector<double>> ParseNumberList(const std::string& text, const char* flag) {
-  std::vector<double> out;
-  size_t begin = 0;
-  while (begin <= text.size()) {
-    const size_t end = std::min(text.find(',', begin), text.size());
-    const std::string item = text.substr(begin, end - begin);
-    char* stop = nullptr;
-    const double v = std::strtod(item.c_str(), &stop);
-    if (item.empty() || stop != item.c_str() + item.size() || !std::isfinite(v))
-      return Unexpected(std::string(flag) + ": '" + item + "' is not a number");
-    out.push_back(v);
-    begin = end + 1;
-  }
-  return out;
-}
-
 struct GenerateOptions {
   protocol::RegionRequest request;  // a box (unset with --lod alone: the whole world)
   bool has_box = false;
-  std::optional<std::vector<double>> lod;  // --lod: where each level starts, metres
-  std::optional<glm::dvec3> focus;         // --focus
   std::string world = "default";
   int threads = 1;
   bool quiet = false;
@@ -99,22 +78,12 @@ Expected<std::optional<GenerateOptions>> ParseOptions(int argc, char** argv, int
     return std::optional<GenerateOptions>();
   }
   GenerateOptions o;
-  if (auto lod = args.Value("lod")) {
-    Expected<std::vector<double>> d = ParseNumberList(*lod, "--lod");
-    if (!d) return Unexpected(d.error());
-    o.lod = std::move(*d);
-  }
-  if (auto focus = args.Value("focus")) {
-    Expected<std::vector<double>> f = ParseNumberList(*focus, "--focus");
-    if (!f) return Unexpected(f.error());
-    if (f->size() != 3) return Unexpected("--focus takes X,Y,Z");
-    o.focus = glm::dvec3((*f)[0], (*f)[1], (*f)[2]);
-  }
-  if (!split->region && !o.lod) return Unexpected("--box X0 Y0 Z0 X1 Y1 Z1 is required");
   if (split->region) {
     o.request = RequestOf(*split->region, 1);
     o.has_box = true;
   }
+  if (Status lod = ReadLodFlags(args, &o.request); !lod) return Unexpected(lod.error());
+  if (!o.has_box && !o.request.lod) return Unexpected("--box X0 Y0 Z0 X1 Y1 Z1 is required");
   o.world = args.Value("world").value_or("default");
   const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const Expected<int> threads = args.GetInt("threads", hw);
@@ -188,7 +157,7 @@ int RunGenerateCommand(int argc, char** argv, int first) {
   Expected<std::optional<GenerateOptions>> parsed = ParseOptions(argc, argv, first);
   if (!parsed) return Usage(parsed.error());
   if (!*parsed) return 0;  // --help
-  const GenerateOptions& o = **parsed;
+  GenerateOptions& o = **parsed;
 
   const Expected<WorldSpec> spec = LoadWorldSpec(o.world);
   if (!spec) return Usage(spec.error());
@@ -204,35 +173,23 @@ int RunGenerateCommand(int argc, char** argv, int first) {
   // welded in key order as `fetch` welds them; with --lod, the cover of that region (or
   // of the whole world) by the shared cover rule (common/chunk/lod_cover.h).
   const protocol::WorldInfo info = protocol::DescribeWorld(*world);
-  std::vector<ChunkKey> keys;
-  std::vector<uint32_t> masks;
-  if (o.lod) {
-    if (Status supported = LodSupported(world->spec()); !supported) return Usage(supported.error());
-    const ChunkRange world_range =
-        ChunkRangeOfBox(info.bounds_min, info.bounds_max, info.voxel_size, s);
-    ChunkRange range = world_range;
-    if (o.has_box) {
-      range = Intersect(world_range,
-                        ChunkRangeOfBox(o.request.box_min, o.request.box_max, info.voxel_size, s));
-    }
-    const LodPolicy policy{o.focus.value_or(world->spawn()), *o.lod};
-    Expected<std::vector<CoverChunk>> cover =
-        LodCover(range, policy, info.voxel_size, s, kMaxChunks);
-    if (!cover) return Usage(cover.error());
-    std::sort(cover->begin(), cover->end());
-    for (const CoverChunk& c : *cover) {
-      keys.push_back(c.key);
-      masks.push_back(c.coarser_mask);
-    }
-  } else {
-    protocol::RegionChunks region_keys = protocol::ChunksOfRequest(o.request, info, kMaxChunks);
-    if (!region_keys.ok()) return Usage(region_keys.message);
-    keys = std::move(region_keys.keys);
-    std::sort(keys.begin(), keys.end());
+  if (!o.has_box) {  // --lod alone: the whole world, seen from the spawn by default
+    o.request.kind = protocol::RegionRequest::Kind::kBox;
+    o.request.box_min = info.bounds_min;
+    o.request.box_max = info.bounds_max;
+    if (!o.request.focus) o.request.focus = world->spawn();
   }
+  protocol::RegionChunks region_keys = protocol::ChunksOfRequest(o.request, info, kMaxChunks);
+  if (!region_keys.ok()) return Usage(region_keys.message);
+  // In key order (as fetch welds them), each with its coarser mask (0 without --lod).
+  std::vector<CoverChunk> chunk_list = std::move(region_keys.chunks);
+  std::sort(chunk_list.begin(), chunk_list.end(),
+            [](const CoverChunk& a, const CoverChunk& b) { return a.key < b.key; });
+  std::vector<ChunkKey> keys;
+  for (const CoverChunk& c : chunk_list) keys.push_back(c.key);
 
   const auto start = std::chrono::steady_clock::now();
-  const GeneratedRegion generated = GenerateRegion(field, keys, masks, o.threads, !o.quiet);
+  const GeneratedRegion generated = GenerateRegion(field, chunk_list, o.threads, !o.quiet);
   std::vector<RegionChunk> chunks;
   for (const GeneratedChunk& c : generated.chunks) chunks.push_back({&c.mesh, c.hash});
   const AssembledRegion region = AssembleRegion(chunks, info.voxel_size);
@@ -255,9 +212,10 @@ int RunGenerateCommand(int argc, char** argv, int first) {
         static_cast<unsigned long long>(sums.total.air_pass.components_counted),
         ValidationSummary(region.report).c_str());
   }
+  const bool lod = o.request.lod.has_value();
   const nlohmann::ordered_json levels =
-      o.lod ? LevelStats(generated.chunks) : nlohmann::ordered_json();
-  if (!o.quiet && o.lod) {
+      lod ? LevelStats(generated.chunks) : nlohmann::ordered_json();
+  if (!o.quiet && lod) {
     for (const auto& l : levels) {
       std::printf("  level %d: %llu chunks (%llu with surface), %llu triangles, %.2f MB meshopt\n",
                   l["level"].get<int>(), l["chunks"].get<unsigned long long>(),
@@ -267,8 +225,8 @@ int RunGenerateCommand(int argc, char** argv, int first) {
     }
   }
   int status = region.report.seamless() ? 0 : 1;
-  // A cover's picture is taken from its focus (the spawn unless --focus says otherwise).
-  const glm::dvec3 inside = o.lod ? o.focus.value_or(world->spawn()) : InsideOf(o.request);
+  // A picture from the focus if given (a cover of the whole world: the spawn).
+  const glm::dvec3 inside = InsideOf(o.request);
   if (Status written = WriteRegionFiles(region, o.outputs, inside); !written) {
     status = Failure(written.error());
   }
@@ -286,8 +244,8 @@ int RunGenerateCommand(int argc, char** argv, int first) {
     // Generation only (no start-up, validation or welding), wall time over all threads.
     j["ns_per_voxel"] = 1e9 * generated.seconds / chunk_voxels;
     AddGenerationStats(sums, chunk_voxels, &j);
-    if (o.lod) {
-      j["lod_level_start"] = *o.lod;
+    if (lod) {
+      j["lod_level_start"] = *o.request.lod;
       j["levels"] = levels;
     }
     AddRegionStats(region, &j);

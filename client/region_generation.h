@@ -10,6 +10,7 @@
 
 #include "common/chunk/chunk_generator.h"
 #include "common/chunk/chunk_key.h"
+#include "common/chunk/lod_cover.h"
 #include "common/world/world_field.h"
 
 namespace cave {
@@ -20,12 +21,13 @@ struct GeneratedRegion {
   double seconds = 0;
 };
 
-// Generates `keys` on `threads` (>= 1, asserted) threads, each key with its coarser mask
-// from `coarser_masks` (coarse_band.h; empty: all 0, else one per key, asserted);
-// `progress`: a line on stderr redrawn every 200 ms.
+// Generates `keys` on `threads` (>= 1, asserted) threads; `progress`: a line on stderr
+// redrawn every 200 ms.
 GeneratedRegion GenerateRegion(const WorldField& field, const std::vector<ChunkKey>& keys,
-                               const std::vector<uint32_t>& coarser_masks, int threads,
-                               bool progress);
+                               int threads, bool progress);
+// The same for the chunks of a cover, each made for its coarser mask (lod_cover.h).
+GeneratedRegion GenerateRegion(const WorldField& field, const std::vector<CoverChunk>& chunks,
+                               int threads, bool progress);
 
 // The sums over `chunks` of the figures --stats reports (classification counts, components
 // flipped, wall and CPU seconds per phase), and each surface chunk's CPU milliseconds.

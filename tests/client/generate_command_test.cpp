@@ -69,7 +69,7 @@ TEST(GenerateCommandTest, BadLodArgumentsAreRefused) {
   EXPECT_NE(decreasing.result.err.find("increase"), std::string::npos) << decreasing.result.err;
   const GenerateRun junk = RunLod("lod_junk", {"--lod", "24,x"});
   EXPECT_EQ(junk.result.exit_code, 2);
-  EXPECT_NE(junk.result.err.find("not a number"), std::string::npos) << junk.result.err;
+  EXPECT_NE(junk.result.err.find("finite numbers"), std::string::npos) << junk.result.err;
   const GenerateRun view = RunLod("lod_view", {"--view", "sideways"});
   EXPECT_EQ(view.result.exit_code, 2);
   EXPECT_NE(view.result.err.find("--view"), std::string::npos) << view.result.err;
