@@ -1,5 +1,7 @@
 #include "client/load_client.h"
 
+#include <glm/geometric.hpp>
+
 #include <algorithm>
 #include <cstdint>
 #include <optional>
@@ -176,7 +178,7 @@ class Session {
                                ? mover_->position()
                                : mover_->Step(kLoadStepInterval.count() / 1000.0);
     stepped_ = true;
-    ViewRegion view = MakeViewRegion(*world_, pos, o_.radius, next_id_);
+    ViewRegion view = MakeViewRegion(*world_, pos, o_.radius, next_id_, o_.lod);
     // Same view, same chunks: what is open (or done) already covers it, as a game
     // client re-requests only when its view changes.
     if (view.keys == last_keys_) return true;
@@ -199,7 +201,7 @@ class Session {
     ForgetFarChunks(pos);
     std::vector<ChunkKey> held;
     for (const ChunkKey& k : view.keys) {
-      if (held_.count(k)) held.push_back(k);
+      if (held_.count(k)) held.push_back(k);  // the server resends it if its mask changed
     }
     // The request must fit the server's frame and held-list limits: keep the nearest.
     const size_t cap = HeldListCap(world_->limits);
@@ -207,7 +209,10 @@ class Session {
       SortNearestFirst(&held, pos, world_->voxel_size, static_cast<int>(world_->chunk_size));
       held.resize(cap);
     }
-    for (const ChunkKey& k : held) view.request.held.push_back({k, held_.at(k)});
+    for (const ChunkKey& k : held) {
+      const HeldEntry& h = held_.at(k);
+      view.request.held.push_back({k, h.hash, h.coarser_mask});
+    }
     Expected<RegionReceiver> receiver =
         RegionReceiver::Create(view.request, *world_, kMaxViewChunks);
     if (!receiver) {
@@ -228,7 +233,12 @@ class Session {
     const double keep = o_.radius + kHeldKeepChunks * world_->voxel_size * world_->chunk_size;
     const int cs = static_cast<int>(world_->chunk_size);
     std::erase_if(held_, [&](const auto& entry) {
-      return SquaredDistanceToChunkCentre(entry.first, pos, world_->voxel_size, cs) > keep * keep;
+      // The centre of the chunk at its level (a level-l chunk is 2^l chunks wide).
+      const ChunkKey& k = entry.first;
+      const double width = world_->voxel_size * (cs << k.level);
+      const glm::dvec3 centre = (glm::dvec3(k.x, k.y, k.z) + 0.5) * width;
+      const glm::dvec3 d = centre - pos;
+      return glm::dot(d, d) > keep * keep;
     });
   }
 
@@ -246,7 +256,7 @@ class Session {
         c_->triangles += e.triangles;
         c_->canonical_bytes += e.canonical_bytes;
         c_->decode_ns += static_cast<uint64_t>(e.decode_seconds * 1e9);
-        held_[e.key] = e.hash;
+        held_[e.key] = {e.hash, e.coarser_mask};
         if (e.first) r_->first_chunk.push_back({Seconds(e.sent), Ms(Clock::now() - e.sent)});
         return true;
       case Kind::kCompleted:
@@ -286,7 +296,11 @@ class Session {
   std::optional<p::WorldInfo> world_;
   std::optional<MovePattern> mover_;
   bool stepped_ = false;
-  std::map<ChunkKey, uint64_t> held_;
+  struct HeldEntry {
+    uint64_t hash = 0;
+    uint32_t coarser_mask = 0;
+  };
+  std::map<ChunkKey, HeldEntry> held_;
   LoadRequests requests_;            // of the current connection
   LoadTally synced_;                 // requests_'s tally as last added to the counters
   std::vector<ChunkKey> last_keys_;  // of the last request sent on this connection

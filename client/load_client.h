@@ -20,6 +20,7 @@
 #include <chrono>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,9 @@ struct LoadClientOptions {
   MovePatternKind pattern = MovePatternKind::kWalk;
   uint64_t seed = 1;  // this client's own (already combined with its index)
   double radius = 24;
+  // Level-of-detail view regions (the cover of the sphere, level i from lod[i - 1] metres
+  // of the client): re-requested as the client moves, with its held (key, mask) set.
+  std::optional<std::vector<double>> lod;
   MeshEncoding encoding = MeshEncoding::kMeshopt;         // asked for in the Hello
   std::chrono::steady_clock::time_point start, deadline;  // of the whole run
 };

@@ -18,8 +18,10 @@
 #include "client/latency_plot.h"
 #include "client/load_client.h"
 #include "client/net/stream_client.h"
+#include "client/region_arg.h"
 #include "client/region_output.h"
 #include "client/render/png_writer.h"
+#include "client/view_region.h"
 #include "common/noise/prng.h"
 
 namespace cave {
@@ -78,6 +80,7 @@ Expected<std::optional<LoadOptions>> ParseOptions(int argc, char** argv, int fir
   args.AddValue("pattern", "how clients move: walk (default), random or hotspot");
   args.AddValue("seed", "seed of the clients' movements (1)");
   args.AddValue("radius", "radius in metres of the region around each client (24)");
+  AddLodPolicyFlag(&args);
   args.AddValue("encoding", "mesh encoding to ask for: meshopt (default) or raw");
   args.AddValue("json", "write the report as JSON");
   args.AddValue("plot", "draw region latency over time to a PNG file");
@@ -116,7 +119,15 @@ Expected<std::optional<LoadOptions>> ParseOptions(int argc, char** argv, int fir
   if (!(o.duration > 0 && o.duration <= kMaxLoadSeconds)) {
     return Unexpected("--duration must be in (0, 3600]");
   }
-  if (!(base.radius > 0 && base.radius <= 256)) return Unexpected("--radius must be in (0, 256]");
+  Expected<std::optional<std::vector<double>>> lod = ReadLodPolicyFlag(args);
+  if (!lod) return Unexpected(lod.error());
+  base.lod = *std::move(lod);
+  // A cover reaches far at little cost (coarse chunks): its radius may be the world's.
+  const double max_radius = base.lod ? kMaxLodViewRadius : 256;
+  if (!(base.radius > 0 && base.radius <= max_radius)) {
+    return Unexpected("--radius must be in (0, " + std::to_string(static_cast<int>(max_radius)) +
+                      "]");
+  }
   const std::optional<MovePatternKind> pattern =
       ParseMovePattern(args.Value("pattern").value_or("walk"));
   if (!pattern) return Unexpected("--pattern must be walk, random or hotspot");
@@ -253,6 +264,7 @@ nlohmann::ordered_json ReportJson(const LoadOptions& o, const LoadCounters& coun
   j["pattern"] = MovePatternName(o.base.pattern);
   j["seed"] = o.seed;
   j["radius_m"] = o.base.radius;
+  if (o.base.lod) j["lod_level_start"] = *o.base.lod;
   j["clients"] = o.clients;
   j["duration_s"] = r.seconds;
   j["requests"] = counters.requests.load();

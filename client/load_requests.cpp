@@ -94,6 +94,7 @@ LoadRequests::Event LoadRequests::OnChunk(const p::ChunkData& chunk) {
   e.request_id = chunk.request_id;
   e.key = chunk.key;
   e.hash = chunk.hash;
+  e.coarser_mask = chunk.coarser_mask;
   e.mesh_bytes = chunk.mesh.size();
   e.triangles = check.triangles;
   e.canonical_bytes = chunk.encoding != MeshEncoding::kRaw ? check.canonical_bytes : 0;

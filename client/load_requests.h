@@ -49,6 +49,7 @@ class LoadRequests {
     uint32_t request_id = 0;
     ChunkKey key;
     uint64_t hash = 0;
+    uint32_t coarser_mask = 0;  // kChunk: the mask it was made for
     uint64_t mesh_bytes = 0;
     uint64_t triangles = 0;        // kChunk: of the decoded chunk
     uint64_t canonical_bytes = 0;  // kChunk: decoded from another encoding than raw

@@ -9,6 +9,8 @@
 
 #include <glm/common.hpp>
 
+#include "common/chunk/lod_cover.h"
+
 namespace cave {
 namespace {
 
@@ -96,20 +98,33 @@ Expected<std::vector<double>> ParseNumberList(const std::string& text, const std
 
 }  // namespace
 
-void AddLodFlags(CliArgs* args) {
+void AddLodPolicyFlag(CliArgs* args) {
   args->AddValue("lod",
                  "D1,D2,...: a level-of-detail cover; level i may begin Di metres from the focus");
+}
+
+Expected<std::optional<std::vector<double>>> ReadLodPolicyFlag(const CliArgs& args) {
+  const auto lod = args.Value("lod");
+  if (!lod) return std::optional<std::vector<double>>();
+  Expected<std::vector<double>> starts = ParseNumberList(*lod, "--lod");
+  if (!starts) return Unexpected(starts.error());
+  // The shared rule's check (lod_cover.h), here so that a bad list is a usage error.
+  if (Status valid = CheckLodPolicy(LodPolicy{glm::dvec3(0.0), *starts}); !valid)
+    return Unexpected("--lod: " + valid.error());
+  return std::optional<std::vector<double>>(*std::move(starts));
+}
+
+void AddLodFlags(CliArgs* args) {
+  AddLodPolicyFlag(args);
   args->AddValue("focus",
                  "X,Y,Z: the point the chunks are nearest-first to and the levels "
                  "are measured from (default: the region's centre)");
 }
 
 Status ReadLodFlags(const CliArgs& args, p::RegionRequest* request) {
-  if (const auto lod = args.Value("lod")) {
-    Expected<std::vector<double>> starts = ParseNumberList(*lod, "--lod");
-    if (!starts) return Unexpected(starts.error());
-    request->lod = *std::move(starts);
-  }
+  Expected<std::optional<std::vector<double>>> lod = ReadLodPolicyFlag(args);
+  if (!lod) return Unexpected(lod.error());
+  if (*lod) request->lod = **lod;
   if (const auto focus = args.Value("focus")) {
     Expected<std::vector<double>> xyz = ParseNumberList(*focus, "--focus");
     if (!xyz) return Unexpected(xyz.error());

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,10 @@ glm::dvec3 InsideOf(const protocol::RegionRequest& request);
 // numbers (or a focus of other than three). The policy itself is checked by the shared
 // rule (region_chunks.h), as the server checks it.
 void AddLodFlags(CliArgs* args);
+// Only `--lod` (for commands whose focus is their own position: load, record); the list
+// read back checked by the shared rule (lod_cover.h CheckLodPolicy), or nullopt if absent.
+void AddLodPolicyFlag(CliArgs* args);
+Expected<std::optional<std::vector<double>>> ReadLodPolicyFlag(const CliArgs& args);
 Status ReadLodFlags(const CliArgs& args, protocol::RegionRequest* request);
 
 }  // namespace cave

@@ -16,6 +16,7 @@
 #include "client/move_pattern.h"
 #include "client/net/handshake.h"
 #include "client/net/stream_client.h"
+#include "client/region_arg.h"
 #include "client/region_receiver.h"
 #include "client/replay_manifest.h"
 #include "client/view_region.h"
@@ -130,6 +131,7 @@ int RunRecordCommand(int argc, char** argv, int first) {
   args.AddValue("clients", "number of clients; only 1 is supported (1)");
   args.AddValue("requests", "number of requests to record, 1..10000 (10)");
   args.AddValue("radius", "radius in metres of the region around the client (24)");
+  AddLodPolicyFlag(&args);
   args.AddValue("encoding", "mesh encoding to ask for: meshopt (default) or raw");
   args.AddSwitch("help", "show this help");
   if (const Status parsed = args.Parse(argc, argv, first); !parsed) {
@@ -156,7 +158,14 @@ int RunRecordCommand(int argc, char** argv, int first) {
   if (requests < 1 || static_cast<size_t>(requests) > kMaxRecordRequests) {
     return Usage(cmd, "--requests must be in 1..10000");
   }
-  if (!(radius > 0 && radius <= 256)) return Usage(cmd, "--radius must be in (0, 256]");
+  const Expected<std::optional<std::vector<double>>> lod = ReadLodPolicyFlag(args);
+  if (!lod) return Usage(cmd, lod.error());
+  // A cover reaches far at little cost (coarse chunks): its radius may be the world's.
+  const double max_radius = *lod ? kMaxLodViewRadius : 256;
+  if (!(radius > 0 && radius <= max_radius)) {
+    return Usage(cmd,
+                 "--radius must be in (0, " + std::to_string(static_cast<int>(max_radius)) + "]");
+  }
   const std::string pattern_name = args.Value("pattern").value_or("walk");
   const std::optional<MovePatternKind> pattern = ParseMovePattern(pattern_name);
   if (!pattern) return Usage(cmd, "--pattern must be walk, random or hotspot");
@@ -174,13 +183,14 @@ int RunRecordCommand(int argc, char** argv, int first) {
   m.pattern = pattern_name;
   m.pattern_seed = seed;
   m.radius = radius;
+  m.lod = *lod;
   MovePattern mover(*pattern, HashCombine(seed, 0), world->spawn, world->bounds_min,
                     world->bounds_max);
   const double step_s = std::chrono::duration<double>(kLoadStepInterval).count();
   size_t chunks = 0;
   for (int i = 0; i < requests; ++i) {
     const glm::dvec3 pos = i == 0 ? mover.position() : mover.Step(step_s);
-    ViewRegion view = MakeViewRegion(*world, pos, radius, static_cast<uint32_t>(i + 1));
+    ViewRegion view = MakeViewRegion(*world, pos, radius, static_cast<uint32_t>(i + 1), *lod);
     Expected<std::map<ChunkKey, uint64_t>> got =
         StreamRegion(&client, *world, view.request, &tally);
     if (!got) return Fail(cmd, "request " + std::to_string(i + 1) + ": " + got.error());

@@ -1,5 +1,6 @@
 #include "client/replay_manifest.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
 
@@ -24,8 +25,10 @@ json Vec(const glm::dvec3& v) {
   return json::array({v.x, v.y, v.z});
 }
 
+// "x,y,z", and "x,y,z@level" above level 0 (as generate's and fetch's --stats name them).
 std::string KeyName(const ChunkKey& k) {
-  return std::to_string(k.x) + "," + std::to_string(k.y) + "," + std::to_string(k.z);
+  return std::to_string(k.x) + "," + std::to_string(k.y) + "," + std::to_string(k.z) +
+         (k.level != 0 ? "@" + std::to_string(k.level) : "");
 }
 
 // Parsing helpers: each throws std::runtime_error with a path-like message, caught once.
@@ -57,12 +60,19 @@ ChunkKey ReadKey(const std::string& name, const std::string& where) {
   int32_t* out[3] = {&k.x, &k.y, &k.z};
   const char* pos = name.data();
   const char* end = name.data() + name.size();
+  const char* at = std::find(pos, end, '@');
   for (int a = 0; a < 3; ++a) {
-    const auto [ptr, ec] = std::from_chars(pos, end, *out[a]);
-    if (ec != std::errc() || (a < 2 ? ptr == end || *ptr != ',' : ptr != end)) {
-      Bad(where + ": bad chunk key \"" + name + "\" (expected \"x,y,z\")");
+    const auto [ptr, ec] = std::from_chars(pos, at, *out[a]);
+    if (ec != std::errc() || (a < 2 ? ptr == at || *ptr != ',' : ptr != at)) {
+      Bad(where + ": bad chunk key \"" + name + "\" (expected \"x,y,z\" or \"x,y,z@level\")");
     }
     pos = ptr + 1;
+  }
+  if (at != end) {
+    const auto [ptr, ec] = std::from_chars(at + 1, end, k.level);
+    if (ec != std::errc() || ptr != end || k.level < 1 || k.level > kMaxLevel) {
+      Bad(where + ": bad chunk level in \"" + name + "\" (1.." + std::to_string(kMaxLevel) + ")");
+    }
   }
   return k;
 }
@@ -93,6 +103,7 @@ std::string ManifestToJson(const ReplayManifest& m) {
                 {"bounds_max", Vec(w.bounds_max)},
                 {"spawn", Vec(w.spawn)}};
   j["recorded_with"] = {{"pattern", m.pattern}, {"seed", m.pattern_seed}, {"radius_m", m.radius}};
+  if (m.lod) j["recorded_with"]["lod"] = *m.lod;
   json requests = json::array();
   for (const ReplayManifest::Request& r : m.requests) {
     json region;
@@ -103,6 +114,7 @@ std::string ManifestToJson(const ReplayManifest& m) {
     }
     json entry = {{"region", region}};
     if (r.region.focus) entry["focus"] = Vec(*r.region.focus);
+    if (r.region.lod) entry["lod"] = *r.region.lod;
     json chunks = json::object();
     for (const auto& [key, hash] : r.chunks) chunks[KeyName(key)] = Hex(hash);
     entry["chunks"] = chunks;
@@ -134,6 +146,11 @@ Expected<ReplayManifest> ManifestFromJson(const std::string& text) {
       m.pattern = r.value("pattern", "");
       m.pattern_seed = r.value("seed", uint64_t{0});
       m.radius = r.value("radius_m", 0.0);
+      if (r.contains("lod") && r["lod"].is_array()) {
+        std::vector<double> starts;
+        for (const json& d : r["lod"]) starts.push_back(ReadNumber<double>(d, "recorded_with.lod"));
+        m.lod = std::move(starts);
+      }
     }
     const json& requests = At(j, "requests", "manifest");
     if (!requests.is_array()) Bad("requests: expected an array");
@@ -156,6 +173,15 @@ Expected<ReplayManifest> ManifestFromJson(const std::string& text) {
         Bad(where + ".region.kind: expected \"sphere\" or \"box\"");
       }
       if (r.contains("focus")) out.region.focus = ReadVec(r["focus"], where + ".focus");
+      if (r.contains("lod")) {
+        const json& lod = r["lod"];
+        if (!lod.is_array() || lod.size() > kMaxLevel)
+          Bad(where + ".lod: expected up to 8 numbers");
+        std::vector<double> starts;
+        for (size_t k = 0; k < lod.size(); ++k)
+          starts.push_back(ReadNumber<double>(lod[k], where + ".lod[" + std::to_string(k) + "]"));
+        out.region.lod = std::move(starts);
+      }
       const json& chunks = At(r, "chunks", where);
       if (!chunks.is_object()) Bad(where + ".chunks: expected an object");
       for (const auto& [name, hash] : chunks.items()) {

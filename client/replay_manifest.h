@@ -9,7 +9,8 @@
 //    "recorded_with": {"pattern": "walk", "seed": 1, "radius_m": 24},
 //    "requests": [{"region": {"kind": "sphere", "centre": [x,y,z], "radius": r}
 //                  (or {"kind": "box", "min": [...], "max": [...]}),
-//                  "focus": [x,y,z], "chunks": {"x,y,z": "%016llx", ...}}, ...]}
+//                  "focus": [x,y,z], "lod": [d1, d2, ...] (a level-of-detail cover: optional),
+//                  "chunks": {"x,y,z": "%016llx", "x,y,z@level": ..., ...}}, ...]}
 // Doubles are written shortest-round-trip, so a request reads back bit-identical.
 //
 // Thread safety: plain data and pure functions.
@@ -40,6 +41,7 @@ struct ReplayManifest {
   std::string pattern;
   uint64_t pattern_seed = 0;
   double radius = 0;
+  std::optional<std::vector<double>> lod;  // recorded with --lod (each request says too)
   std::vector<Request> requests;
 };
 

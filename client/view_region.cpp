@@ -11,10 +11,16 @@
 namespace cave {
 
 ViewRegion MakeViewRegion(const protocol::WorldInfo& world, const glm::dvec3& position,
-                          double radius, uint32_t id) {
+                          double radius, uint32_t id,
+                          const std::optional<std::vector<double>>& lod) {
   assert(radius > 0 && std::isfinite(radius));
   assert(world.voxel_size > 0 && world.chunk_size > 0);
-  const double margin = world.voxel_size * world.chunk_size;
+  // A level-0 view stays within the bounds grown by one chunk; a cover's view may reach
+  // as far as the world's reach (region_chunks.h: the bounds grown by their largest
+  // extent), since the server clips it to the world and its far part is coarse.
+  const glm::dvec3 extent = world.bounds_max - world.bounds_min;
+  const double margin = lod ? std::max({extent.x, extent.y, extent.z})
+                            : world.voxel_size * world.chunk_size;
   const glm::dvec3 lo = world.bounds_min - margin, hi = world.bounds_max + margin;
   const glm::dvec3 centre = glm::clamp(position, world.bounds_min, world.bounds_max);
   // The centre is inside the bounds, so at least one chunk (minus the slack) fits.
@@ -28,9 +34,12 @@ ViewRegion MakeViewRegion(const protocol::WorldInfo& world, const glm::dvec3& po
   v.request.centre = centre;
   v.request.radius = r;
   v.request.focus = centre;
+  v.request.lod = lod;
   // The chunk set by the server's rule (clipped to the world), in key order.
-  v.keys = protocol::ChunksOfRequest(v.request, world, kMaxViewChunks).Keys();
-  std::sort(v.keys.begin(), v.keys.end());
+  v.chunks = protocol::ChunksOfRequest(v.request, world, kMaxViewChunks).chunks;
+  std::sort(v.chunks.begin(), v.chunks.end(),
+            [](const CoverChunk& a, const CoverChunk& b) { return a.key < b.key; });
+  for (const CoverChunk& c : v.chunks) v.keys.push_back(c.key);
   return v;
 }
 

@@ -160,12 +160,34 @@ TEST(LoadFailureTest, NoServerMeansEveryConnectionFailed) {
   EXPECT_GT(run.report["reconnects"].get<int>(), 0);
 }
 
+// Level-of-detail clients: each walks with a 300 m cover around it (three levels),
+// re-requesting it with its held (key, mask) set as it moves; every chunk checked, none
+// failing validation, every request ending.
+TEST(LoadLodTest, LodClientsWalkWithAFarView) {
+  ServerProcess server;
+  std::string error;
+  ASSERT_TRUE(server.Start({"--threads", "2"}, &error)) << error;
+  const LoadRun run = RunLoad(
+      server.address(),
+      {"--clients", "2", "--duration", "4", "--seed", "5", "--lod", "32,64", "--radius", "300"},
+      "load_lod");
+  ASSERT_EQ(run.program.exit_code, 0) << run.program.out << run.program.err;
+  ASSERT_TRUE(run.report.is_object());
+  EXPECT_EQ(run.report["lod_level_start"], nlohmann::json::array({32.0, 64.0}));
+  EXPECT_GT(run.report["chunks"].get<int>(), 0);
+  EXPECT_EQ(run.report["validation_failures"].get<int>(), 0);
+  EXPECT_EQ(run.report["requests_failed"].get<int>(), 0);
+  EXPECT_EQ(run.report["connections_held"].get<int>(), 2);
+}
+
 TEST(LoadFailureTest, BadArgumentsAreRefused) {
   for (const std::vector<std::string>& extra :
        {std::vector<std::string>{"--clients", "0", "--duration", "1"},
         {"--clients", "1025", "--duration", "1"},
         {"--clients", "1", "--duration", "0"},
-        {"--clients", "1", "--duration", "1", "--pattern", "fly"}}) {
+        {"--clients", "1", "--duration", "1", "--pattern", "fly"},
+        {"--clients", "1", "--duration", "1", "--lod", "64,32"},
+        {"--clients", "1", "--duration", "1", "--radius", "300"}}) {
     const LoadRun run = RunLoad("127.0.0.1:1", extra, "bad");
     EXPECT_EQ(run.program.exit_code, 2) << extra[1] << " " << extra[3];
   }

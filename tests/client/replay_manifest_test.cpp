@@ -58,6 +58,30 @@ TEST(ReplayManifestTest, RoundTripsExactly) {
   EXPECT_EQ(ManifestToJson(*back), ManifestToJson(m));
 }
 
+// A level-of-detail session: the policy per request and in recorded_with, chunk keys with
+// levels ("x,y,z@l"); a bad level is refused.
+TEST(ReplayManifestTest, LevelOfDetailRequestsRoundTrip) {
+  ReplayManifest m = Sample();
+  m.lod = std::vector<double>{32, 64.5};
+  m.requests[0].region.lod = m.lod;
+  m.requests[0].chunks[ChunkKey(-1, 2, -7, 1)] = 0x1234;
+  m.requests[0].chunks[ChunkKey(0, 1, -4, 2)] = 0x5678;
+  const std::string text = ManifestToJson(m);
+  EXPECT_NE(text.find("\"-1,2,-7@1\""), std::string::npos) << text;
+  const Expected<ReplayManifest> back = ManifestFromJson(text);
+  ASSERT_TRUE(back) << back.error();
+  EXPECT_EQ(back->lod, m.lod);
+  EXPECT_EQ(back->requests[0].region.lod, m.lod);
+  EXPECT_FALSE(back->requests[1].region.lod);
+  EXPECT_EQ(back->requests[0].chunks, m.requests[0].chunks);
+  EXPECT_EQ(ManifestToJson(*back), text);
+  for (const char* bad : {"\"-1,2,-7@9\"", "\"-1,2,-7@0\"", "\"-1,2,-7@\"", "\"-1,2@1\""}) {
+    std::string t = text;
+    t.replace(t.find("\"-1,2,-7@1\""), std::string("\"-1,2,-7@1\"").size(), bad);
+    EXPECT_FALSE(ManifestFromJson(t)) << bad;
+  }
+}
+
 TEST(ReplayManifestTest, MalformedManifestsAreRefusedWithAReason) {
   const std::string good = ManifestToJson(Sample());
   auto refuse = [&](std::string text, const std::string& from, const std::string& to) {

@@ -78,6 +78,28 @@ TEST_F(ReplayTest, AnotherSeedRecordsAnotherPathThatReplays) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
 }
 
+// A level-of-detail walk (far view 300 m, three levels): recorded, the manifest names
+// coarse chunks and the policy, and it replays identically; the held set is re-sent as
+// the client moves.
+TEST_F(ReplayTest, ALevelOfDetailWalkRecordsAndReplays) {
+  const std::string path = TestFile("lod.json");
+  const ProgramResult rec = RunProgram(
+      {CAVE_CLIENT_BIN, "record", "--server", server_.address(), "--pattern", "walk", "--seed", "3",
+       "--requests", "3", "--lod", "32,64", "--radius", "300", "--manifest", path},
+      kRunTimeout, TestFile("record_lod.err"));
+  ASSERT_EQ(rec.exit_code, 0) << rec.err;
+  const nlohmann::json m = nlohmann::json::parse(ReadFile(path));
+  ASSERT_EQ(m["requests"].size(), 3u);
+  EXPECT_EQ(m["requests"][0]["lod"], nlohmann::json::array({32.0, 64.0}));
+  size_t coarse = 0, fine = 0;
+  for (const auto& [name, hash] : m["requests"][0]["chunks"].items())
+    (name.find('@') != std::string::npos ? coarse : fine) += 1;
+  EXPECT_GT(coarse, 0u);
+  EXPECT_GT(fine, 0u);
+  const ProgramResult r = Replay(server_, path, "replay_lod");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
 TEST_F(ReplayTest, AChangedHashFailsNamingTheRequestAndChunk) {
   const std::string path = Tampered("hash", [](nlohmann::ordered_json* j) {
     auto& chunks = (*j)["requests"][2]["chunks"];
