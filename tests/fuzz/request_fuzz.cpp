@@ -51,10 +51,12 @@ cave::ServerConfig FuzzConfig() {
   return c;
 }
 
-// A world of [-64, 64]^3 m in 16 m chunks, as in the unit tests.
+// A world of [-64, 64]^3 m in 16 m chunks, as in the unit tests, serving levels of
+// detail (so that policies, explicit keys and masks reach the cover rules).
 p::WorldInfo FuzzWorld(const cave::ServerConfig& config) {
   p::WorldInfo w = cave::test::SmallWorldInfo();
   w.seed = 1;
+  w.lod_supported = true;
   w.limits = cave::LimitsOf(config);
   w.world_name = "fuzz";
   return w;
