@@ -81,6 +81,7 @@ void AddRegionStats(const AssembledRegion& region, nlohmann::ordered_json* stats
   j["outer_open_edges"] = r.outer_open_edges;
   j["nonmanifold_edges"] = r.mesh.nonmanifold_edges;
   j["interior_nonmanifold_vertices"] = r.interior_nonmanifold_vertices;
+  j["normal_mismatches"] = r.normal_mismatches;
   j["degenerate_triangles"] = r.mesh.degenerate_triangles;
   j["duplicate_triangles"] = r.mesh.duplicate_triangles;
   j["chunk_hashes"] = region.chunk_hashes;

@@ -77,7 +77,7 @@ void ChunkPipeline::Classify(const ChunkKey& key, uint32_t coarser_mask) {
   reach_ = margin_ + 1 + 2 * halo_;
   // Next to a coarser chunk the margin reaches 2M into the band (chunk_faces.h), and the
   // window starts on the coarser lattice (coarse_band.h).
-  if (mask_ != 0) reach_ = (std::max(reach_, 2 * margin_ + 2) + 1) & ~1;
+  if (mask_ != 0) reach_ = (std::max(reach_, 2 * band_width_ + 2) + 1) & ~1;
   origin_ = chunk_lo_ - reach_;
   field_->AtLevel(key.level).Classify(origin_, glm::ivec3(size_ + 2 * reach_), &window_,
                                       &result_.stats.classify);
@@ -123,15 +123,17 @@ void ChunkPipeline::Cleanup() {
 void ChunkPipeline::OctreeAndFaces() {
   // Steps 3-4: the faces the chunk's octree and air flood fill would give, computed
   // from the final classification directly (chunk_faces.h).
-  ChunkOwnFaces(window_, origin_, chunk_lo_, size_, deep() ? 2 * margin_ : margin_, &face_scratch_,
-                &faces_, band());
+  ChunkOwnFaces(window_, origin_, chunk_lo_, size_, deep() ? 2 * band_width_ : margin_,
+                &face_scratch_, &faces_, band());
   own_faces_ = faces_.size();
   result_.stats.faces = own_faces_;
 }
 
 void ChunkPipeline::Mesh() {
   const Occupancy occ{&window_, origin_, band()};
-  AddMarginFaces(window_, origin_, chunk_lo_, size_, margin_, &faces_, band(), deep());
+  // Next to a coarser chunk the shell counts the band's width W in coarse voxels (2W).
+  AddMarginFaces(window_, origin_, chunk_lo_, size_, mask_ != 0 ? band_width_ : margin_, &faces_,
+                 band(), deep());
   BoundaryMeshStats mesh_stats;
   BuildBoundaryMesh(faces_, occ, true, &mesh_stats, &triangle_face_, &mesh_scratch_, &lattice_);
   result_.stats.tjunctions_split = mesh_stats.tjunctions_split;

@@ -72,12 +72,14 @@ class ChunkPipeline {
 
  private:
   const VoxelGrid* band() const { return mask_ != 0 ? &band_ : nullptr; }
-  // Next to a coarser chunk with surface projection: a projected vertex reads one ring
-  // more than a smoothed one (its smoothed normal), and a band vertex's rings, counted in
-  // coarse voxels, reach 2M fine voxels from the chunk, inside the band or out of it. So
-  // the chunk keeps its finest leaves 2M deep and its margin shell takes every voxel out
-  // to 2M (chunk_faces.h); its neighbours next to the same coarser chunk do the same.
-  bool deep() const { return mask_ != 0 && projection_; }
+  // Next to a coarser chunk: a band vertex's rings (smoothing, normals, and with surface
+  // projection one more: the band width W, coarse_band.h), counted in coarse voxels,
+  // reach 2W fine voxels from the chunk, inside the band or out of it, where the band's
+  // edge is patched against finer faces. So the chunk keeps its finest leaves 2W deep and
+  // its margin shell takes every voxel out to 2W (chunk_faces.h); its neighbours next to
+  // the same coarser chunk do the same. (With M deep only, neighbours disagreed on a few
+  // normals near the band's edge; ValidateRegion counts such normal_mismatches.)
+  bool deep() const { return mask_ != 0; }
 
   const WorldField* field_;  // level 0
   int size_, margin_, halo_;

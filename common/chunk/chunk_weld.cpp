@@ -59,6 +59,19 @@ RegionReport ValidateRegion(const std::vector<const ChunkMesh*>& chunks, double 
   RegionReport report;
   const WeldedRegion welded = WeldChunks(chunks, voxel_size);
   report.mesh = ValidateMesh(welded.mesh);
+  {
+    std::map<std::tuple<int64_t, int64_t, int64_t, uint8_t>, uint32_t> normal_of;
+    std::set<std::tuple<int64_t, int64_t, int64_t, uint8_t>> mismatched;
+    for (const ChunkMesh* m : chunks) {
+      for (size_t v = 0; v < m->positions.size(); ++v) {
+        const glm::i64vec3 q = m->WorldPosition(v);
+        const auto key = std::make_tuple(q.x, q.y, q.z, m->copies[v]);
+        const auto [it, inserted] = normal_of.emplace(key, m->normals[v]);
+        if (!inserted && it->second != m->normals[v]) mismatched.insert(key);
+      }
+    }
+    report.normal_mismatches = mismatched.size();
+  }
   // What the set covers, at any level: a cell is covered if the set holds it, one of
   // its ancestors (a coarser chunk containing it) or one of its descendants.
   std::set<ChunkKey> present, ancestors;

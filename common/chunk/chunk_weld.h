@@ -28,6 +28,9 @@ struct RegionReport {
   size_t interior_open_edges = 0;  // open edges not on the set's outer boundary: cracks
   size_t outer_open_edges = 0;     // open edges where a neighbouring chunk is not in the set
   size_t interior_nonmanifold_vertices = 0;  // pinched vertices away from the outer boundary
+  // Vertices held by several chunks whose encoded normals differ between them (a seam in
+  // the shading, not in the surface: not part of seamless()).
+  size_t normal_mismatches = 0;
 
   // Closed and manifold except on the outer boundary: no cracks, no edge used by more
   // than two triangles or twice in one direction, no degenerate or duplicate triangle,

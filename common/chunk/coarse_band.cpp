@@ -49,13 +49,16 @@ int CoarseBandWidth(const WorldSpec& spec) {
 }
 
 Status LodSupported(const WorldSpec& spec) {
-  const int margin = spec.smooth_iterations + 2;
-  const int reach = 2 * margin + CoarseBandWidth(spec) + 1;
+  // A chunk next to a coarser chunk reads 2W + 1 voxels into its neighbours (its deep
+  // margin, chunk_pipeline.h), and a coarser chunk it does not touch is at least
+  // chunk_size voxels away with a band 2W deep: the band must stay out of that reach.
+  const int width = CoarseBandWidth(spec);
+  const int reach = 4 * width + 1;
   if (reach >= spec.chunk_size) {
-    return Unexpected(
-        "levels of detail need chunk_size > 2 * (smooth_iterations + 2) + band width + 1 = " +
-        std::to_string(reach) + " voxels; this world has chunk_size " +
-        std::to_string(spec.chunk_size));
+    return Unexpected("levels of detail need chunk_size > 4 * band width + 1 = " +
+                      std::to_string(reach) + " voxels (band width = smooth_iterations + 2" +
+                      (spec.surface_projection ? " + 1 with surface_projection" : "") +
+                      "); this world has chunk_size " + std::to_string(spec.chunk_size));
   }
   return OkStatus();
 }

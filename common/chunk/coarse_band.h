@@ -29,8 +29,10 @@
 // fine chunks agree wherever both see the band. It needs every coarser chunk within
 // reach of a chunk's mesh to be one of its 26 neighbours: in a 2:1 balanced cover a
 // coarser chunk that does not touch a chunk is at least chunk_size voxels away, so
-// LodSupported() requires the mesh's reach plus the band, 2M + width + 1 voxels, to be
-// less than chunk_size.
+// LodSupported() requires the deep margin of a banded chunk plus the band, 4W + 1 voxels
+// (W the band width), to be less than chunk_size: 21 < 32 for the default world. (At
+// chunk_size 16 with W = 5, two fine chunks next to different coarser chunks disagreed
+// on a normal now and then: ValidateRegion's normal_mismatches.)
 //
 // Thread safety: pure over caller-owned data (the field is thread-safe).
 #pragma once

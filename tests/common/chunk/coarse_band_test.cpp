@@ -21,11 +21,13 @@ namespace {
 
 using testing::MustBuild;
 
-// The two-chamber world at 0.25 m voxels: 4 m chunks, so that the box [2, 6) x [0, 4) x
-// [0, 4) of level-0 chunks has surface in each of its eight octants.
+// The two-chamber world at 0.125 m voxels in chunks of 32 (LodSupported: more than
+// 4W + 1 = 21 voxels): 4 m chunks, so that the box [2, 6) x [0, 4) x [0, 4) of level-0
+// chunks has surface in each of its eight octants.
 WorldSpec TwoChamberSpec(uint64_t seed = 5, bool projection = true) {
   WorldSpec spec = testing::TwoChamberSpec(seed);
-  spec.voxel_size = 0.25;
+  spec.voxel_size = 0.125;
+  spec.chunk_size = 32;
   spec.surface_projection = projection;
   return spec;
 }
@@ -89,8 +91,8 @@ size_t Triangles(const std::map<ChunkKey, GeneratedChunk>& chunks, int level) {
 
 TEST(CoarseBandTest, LodSupportedNeedsRoomForTheBand) {
   WorldSpec spec = TwoChamberSpec();
-  EXPECT_TRUE(LodSupported(spec).has_value());  // 16 > 3 * 4 + 1
-  spec.chunk_size = 8;
+  EXPECT_TRUE(LodSupported(spec).has_value());  // 32 > 4 * 5 + 1
+  spec.chunk_size = 16;
   const Status s = LodSupported(spec);
   ASSERT_FALSE(s.has_value());
   EXPECT_NE(s.error().find("chunk_size"), std::string::npos);
@@ -104,6 +106,7 @@ TEST(CoarseBandTest, LevelOneRegionIsSeamless) {
   const auto chunks = Generate(field, cover);
   EXPECT_GT(Triangles(chunks, 1), 1000u);
   const RegionReport r = Validate(chunks, world.spec().voxel_size);
+  EXPECT_EQ(r.normal_mismatches, 0u);
   EXPECT_TRUE(r.seamless()) << r.interior_open_edges << " cracks";
 }
 
@@ -125,6 +128,7 @@ TEST(CoarseBandTest, TwoLevelCoversAreSeamless) {
                    << "seed " << seed << " projection " << projection << " corner " << corner);
       EXPECT_GT(Triangles(chunks, 1), 0u);
       const RegionReport r = Validate(chunks, world.spec().voxel_size);
+      EXPECT_EQ(r.normal_mismatches, 0u);
       EXPECT_TRUE(r.seamless()) << r.interior_open_edges << " cracks, "
                                 << r.interior_nonmanifold_vertices << " pinched, "
                                 << r.mesh.nonmanifold_edges << " non-manifold edges";
@@ -148,6 +152,7 @@ TEST(CoarseBandTest, ThreeLevelCoverIsSeamless) {
   const auto chunks = Generate(field, Masks(cover));
   EXPECT_GT(Triangles(chunks, 2), 0u);
   const RegionReport r = Validate(chunks, world.spec().voxel_size);
+  EXPECT_EQ(r.normal_mismatches, 0u);
   EXPECT_TRUE(r.seamless()) << r.interior_open_edges << " cracks";
 }
 
@@ -209,6 +214,7 @@ TEST(CoarseBandTest, CoversAfterASequenceOfMovesAreSeamless) {
       SCOPED_TRACE(::testing::Message() << "seed " << seed << " step " << step);
       EXPECT_EQ(levels.size(), 3u);
       const RegionReport r = ValidateRegion(meshes, vs);
+      EXPECT_EQ(r.normal_mismatches, 0u);
       EXPECT_TRUE(r.seamless()) << r.interior_open_edges << " cracks";
     }
     EXPECT_GT(kept, 0u);              // moves reuse most chunks...
