@@ -124,28 +124,11 @@ const WorldField& WorldField::AtLevel(int level) const {
 bool WorldField::EvaluateVoxel(const glm::ivec3& v, const std::vector<uint32_t>& candidates,
                                ClassifyStats* stats) const {
   ++stats->voxel_samples;
-  const glm::dvec3 lattice = glm::dvec3(v) + 0.5;
-  const glm::dvec3 p = lattice * voxel_size_;
-  double t = 1.0;
-  for (uint32_t i : candidates) {
-    const WorldPrimitive& prim = world_.primitives()[i];
-    t = std::min(t, Remap(NormalisedDistance(prim.shape, p), prim.core));
-  }
-  if (t >= 1.0) return true;
-  ++stats->noise_samples;
-  if (Bias(t, world_.spec().bias) > noise_.Sample(p)) return true;
-  // Fig. 5.4: air by the original rule may still belong to a formation. Fields work in
-  // voxel-lattice units.
-  for (uint32_t i : candidates) {
-    const SpeleothemField* f = world_.Speleothems(i);
-    if (f != nullptr && f->IsStone(lattice * level_scale_)) return true;
-  }
-  return false;
+  return EvaluatePoint(glm::dvec3(v) + 0.5, candidates, stats);
 }
 
-bool WorldField::EvaluatePoint(const glm::dvec3& lattice,
-                               const std::vector<uint32_t>& candidates) const {
-  // EvaluateVoxel's expressions with lattice in place of v + 0.5 (keep the two alike).
+bool WorldField::EvaluatePoint(const glm::dvec3& lattice, const std::vector<uint32_t>& candidates,
+                               ClassifyStats* stats) const {
   const glm::dvec3 p = lattice * voxel_size_;
   double t = 1.0;
   for (uint32_t i : candidates) {
@@ -153,7 +136,10 @@ bool WorldField::EvaluatePoint(const glm::dvec3& lattice,
     t = std::min(t, Remap(NormalisedDistance(prim.shape, p), prim.core));
   }
   if (t >= 1.0) return true;
+  if (stats != nullptr) ++stats->noise_samples;
   if (Bias(t, world_.spec().bias) > noise_.Sample(p)) return true;
+  // Fig. 5.4: air by the original rule may still belong to a formation. Fields work in
+  // level-0 voxel-lattice units.
   for (uint32_t i : candidates) {
     const SpeleothemField* f = world_.Speleothems(i);
     if (f != nullptr && f->IsStone(lattice * level_scale_)) return true;
@@ -185,7 +171,7 @@ bool WorldField::IsStoneAtLattice(const glm::dvec3& lattice, PointCache* cache) 
     cache->voxel = voxel;
     cache->valid = true;
   }
-  return EvaluatePoint(lattice, cache->candidates);
+  return EvaluatePoint(lattice, cache->candidates, nullptr);
 }
 
 void WorldField::EvaluateVoxels(const glm::ivec3& lo, size_t cand_begin, size_t cand_end,

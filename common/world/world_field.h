@@ -124,8 +124,10 @@ class WorldField {
   struct BrickWork;
   bool EvaluateVoxel(const glm::ivec3& v, const std::vector<uint32_t>& candidates,
                      ClassifyStats* stats) const;
-  // EvaluateVoxel's rule at lattice point `lattice` (metres lattice * voxel_size_).
-  bool EvaluatePoint(const glm::dvec3& lattice, const std::vector<uint32_t>& candidates) const;
+  // EvaluateVoxel's rule at lattice point `lattice` (metres lattice * voxel_size_);
+  // counts noise samples in *stats if given.
+  bool EvaluatePoint(const glm::dvec3& lattice, const std::vector<uint32_t>& candidates,
+                     ClassifyStats* stats) const;
   void ClassifyBlock(const glm::ivec3& lo, int size, size_t cand_begin, size_t cand_end,
                      BrickWork* work) const;
   void EvaluateVoxels(const glm::ivec3& lo, size_t cand_begin, size_t cand_end,
