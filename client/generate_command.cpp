@@ -247,6 +247,18 @@ int RunGenerateCommand(int argc, char** argv, int first) {
     if (lod) {
       j["lod_level_start"] = *o.request.lod;
       j["levels"] = levels;
+      // The chunks made next to coarser ones, by the names of chunk_hashes: the others are
+      // the chunks a plain request of their level gets.
+      nlohmann::ordered_json masks = nlohmann::ordered_json::object();
+      for (const CoverChunk& c : chunk_list) {
+        if (c.coarser_mask == 0) continue;
+        const ChunkKey& k = c.key;
+        std::string name =
+            std::to_string(k.x) + "," + std::to_string(k.y) + "," + std::to_string(k.z);
+        if (k.level != 0) name += "@" + std::to_string(k.level);
+        masks[name] = c.coarser_mask;
+      }
+      j["coarser_masks"] = masks;
     }
     AddRegionStats(region, &j);
     if (Status written = WriteJsonFile(*o.outputs.stats, j); !written)

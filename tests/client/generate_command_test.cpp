@@ -63,6 +63,41 @@ TEST(GenerateCommandTest, LodCoverIsSeamlessAndThreadIndependent) {
   EXPECT_GT(coarse, 0u);
 }
 
+// A cover's level-0 chunks with no coarser neighbour are the plain level-0 chunks (the
+// same bytes a plain request of that box gets); those next to a coarser chunk take its
+// band, and some of them differ.
+TEST(GenerateCommandTest, LodLevelZeroChunksWithoutCoarserNeighboursArePlainChunks) {
+  const GenerateRun lod = RunLod("lod_plain", {"--threads", "2"});
+  ASSERT_EQ(lod.result.exit_code, 0) << lod.result.err;
+  // The same box without --lod: ReadLodFlags is not given, so every chunk is level 0.
+  const Expected<WorldSpec> spec = LoadWorldSpec("default");
+  ASSERT_TRUE(spec.has_value());
+  const Expected<World> world = World::Build(*spec);
+  ASSERT_TRUE(world.has_value());
+  const glm::dvec3 s = world->spawn(), lo = s - glm::dvec3(128, 64, 128),
+                   hi = s + glm::dvec3(128, 64, 128);
+  const std::string json = TestFile("plain.json");
+  const ProgramResult plain_run =
+      RunProgram({CAVE_CLIENT_BIN, "generate", "--box", Num(lo.x), Num(lo.y), Num(lo.z), Num(hi.x),
+                  Num(hi.y), Num(hi.z), "--threads", "2", "--stats", json, "--quiet"},
+                 milliseconds(300000), TestFile("plain.err"));
+  ASSERT_EQ(plain_run.exit_code, 0) << plain_run.err;
+  const nlohmann::json plain = nlohmann::json::parse(ReadFile(json));
+  size_t same = 0, banded_differ = 0;
+  for (const auto& [name, hash] : lod.stats["chunk_hashes"].items()) {
+    if (name.find('@') != std::string::npos) continue;  // coarse
+    ASSERT_TRUE(plain["chunk_hashes"].contains(name)) << name;
+    if (!lod.stats["coarser_masks"].contains(name)) {
+      EXPECT_EQ(hash, plain["chunk_hashes"][name]) << name;
+      ++same;
+    } else {
+      banded_differ += hash != plain["chunk_hashes"][name];
+    }
+  }
+  EXPECT_GT(same, 0u);
+  EXPECT_GT(banded_differ, 0u);
+}
+
 TEST(GenerateCommandTest, BadLodArgumentsAreRefused) {
   const GenerateRun decreasing = RunLod("lod_bad", {"--lod", "48,24"});
   EXPECT_EQ(decreasing.result.exit_code, 2);
