@@ -23,21 +23,33 @@ namespace {
 constexpr double kHalfWidth = 48, kHalfHeight = 32;
 const std::vector<double> kLevelStarts = {20, 40};
 
-TEST(FetchLodTest, ACoverAroundSpawnIsSeamlessAndOfSeveralLevels) {
-  ServerProcess server;
-  std::string error;
-  ASSERT_TRUE(server.Start({"--threads", "2"}, &error)) << error;
-  StreamClient probe;
-  const std::optional<p::WorldInfo> info = ConnectAndHello(&probe, server.port(), &error);
-  ASSERT_TRUE(info) << error;
-  ASSERT_TRUE(info->lod_supported);
-  probe.Close();
-  const glm::dvec3 half(kHalfWidth, kHalfHeight, kHalfWidth);
+// A fresh server, and a connection to it that has said Hello (info_: its WorldInfo).
+class FetchLodTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string error;
+    ASSERT_TRUE(server_.Start({"--threads", "2"}, &error)) << error;
+    const std::optional<p::WorldInfo> info = ConnectAndHello(&client_, server_.port(), &error);
+    ASSERT_TRUE(info) << error;
+    info_ = *info;
+  }
+  glm::dvec3 Lo() const { return info_.spawn - glm::dvec3(kHalfWidth, kHalfHeight, kHalfWidth); }
+  glm::dvec3 Hi() const { return info_.spawn + glm::dvec3(kHalfWidth, kHalfHeight, kHalfWidth); }
+  // The client flags of the cover: --lod and a focus at the spawn.
+  std::vector<std::string> LodFlags() const {
+    return {"--lod", Num(kLevelStarts[0]) + "," + Num(kLevelStarts[1]), "--focus",
+            Num(info_.spawn.x) + "," + Num(info_.spawn.y) + "," + Num(info_.spawn.z)};
+  }
+  ServerProcess server_;
+  StreamClient client_;
+  p::WorldInfo info_;
+};
+
+TEST_F(FetchLodTest, ACoverAroundSpawnIsSeamlessAndOfSeveralLevels) {
+  ASSERT_TRUE(info_.lod_supported);
+  client_.Close();
   const FetchRun f =
-      RunFetch(server.address(), info->spawn - half, info->spawn + half, "lod",
-               {"--lod", Num(kLevelStarts[0]) + "," + Num(kLevelStarts[1]), "--focus",
-                Num(info->spawn.x) + "," + Num(info->spawn.y) + "," + Num(info->spawn.z)},
-               milliseconds(240000));
+      RunFetch(server_.address(), Lo(), Hi(), "lod", LodFlags(), milliseconds(240000));
   ASSERT_EQ(f.exit_code, 0) << f.err;
   ASSERT_TRUE(f.stats.is_object()) << f.err;
   EXPECT_TRUE(f.stats["ok"].get<bool>());
@@ -51,20 +63,11 @@ TEST(FetchLodTest, ACoverAroundSpawnIsSeamlessAndOfSeveralLevels) {
   EXPECT_TRUE(f.stats["levels"].contains("0")) << f.stats["levels"].dump();
 }
 
-TEST(FetchLodTest, AFetchedCoverEqualsTheOfflineGenerateChunkByChunk) {
-  ServerProcess server;
-  std::string error;
-  ASSERT_TRUE(server.Start({"--threads", "2"}, &error)) << error;
-  StreamClient probe;
-  const std::optional<p::WorldInfo> info = ConnectAndHello(&probe, server.port(), &error);
-  ASSERT_TRUE(info) << error;
-  probe.Close();
-  const glm::dvec3 half(kHalfWidth, kHalfHeight, kHalfWidth);
-  const glm::dvec3 lo = info->spawn - half, hi = info->spawn + half;
-  const std::vector<std::string> lod = {
-      "--lod", Num(kLevelStarts[0]) + "," + Num(kLevelStarts[1]), "--focus",
-      Num(info->spawn.x) + "," + Num(info->spawn.y) + "," + Num(info->spawn.z)};
-  const FetchRun fetch = RunFetch(server.address(), lo, hi, "fetch", lod, milliseconds(240000));
+TEST_F(FetchLodTest, AFetchedCoverEqualsTheOfflineGenerateChunkByChunk) {
+  client_.Close();
+  const glm::dvec3 lo = Lo(), hi = Hi();
+  const std::vector<std::string> lod = LodFlags();
+  const FetchRun fetch = RunFetch(server_.address(), lo, hi, "fetch", lod, milliseconds(240000));
   ASSERT_EQ(fetch.exit_code, 0) << fetch.err;
 
   const std::string gen_json = TestFile("generate.json");
@@ -84,33 +87,26 @@ TEST(FetchLodTest, AFetchedCoverEqualsTheOfflineGenerateChunkByChunk) {
   EXPECT_TRUE(gen_stats["seamless"].get<bool>());
 }
 
-TEST(FetchLodTest, HeldCoverChunksAreSkippedOnlyWithTheirMask) {
-  ServerProcess server;
-  std::string error;
-  ASSERT_TRUE(server.Start({"--threads", "2"}, &error)) << error;
-  StreamClient client;
-  const std::optional<p::WorldInfo> info = ConnectAndHello(&client, server.port(), &error);
-  ASSERT_TRUE(info) << error;
-  const glm::dvec3 half(kHalfWidth, kHalfHeight, kHalfWidth);
-  p::RegionRequest request = BoxRequest(1, info->spawn - half, info->spawn + half);
-  request.focus = info->spawn;
+TEST_F(FetchLodTest, HeldCoverChunksAreSkippedOnlyWithTheirMask) {
+  p::RegionRequest request = BoxRequest(1, Lo(), Hi());
+  request.focus = info_.spawn;
   request.lod = kLevelStarts;
 
   // Receives `r` through a receiver built by the shared rule: every chunk must be one of
   // the cover's, with its mask; returns the chunks and the receiver's final event.
   auto receive = [&](const p::RegionRequest& r, std::vector<p::ChunkData>* chunks, size_t* total) {
-    Expected<RegionReceiver> receiver = RegionReceiver::Create(r, *info, 4096);
+    Expected<RegionReceiver> receiver = RegionReceiver::Create(r, info_, 4096);
     if (!receiver) {
       ADD_FAILURE() << receiver.error();
       return RegionReceiver::Event::kError;
     }
     *total = receiver->keys().size();
-    if (Status sent = client.Send(r, kMessageTimeout); !sent) {
+    if (Status sent = client_.Send(r, kMessageTimeout); !sent) {
       ADD_FAILURE() << sent.error();
       return RegionReceiver::Event::kError;
     }
     for (;;) {
-      const StreamClient::Received m = client.Receive(milliseconds(120000));
+      const StreamClient::Received m = client_.Receive(milliseconds(120000));
       if (m.status != StreamClient::Status::kOk) {
         ADD_FAILURE() << Describe(m);
         return RegionReceiver::Event::kError;
@@ -164,8 +160,8 @@ TEST(FetchLodTest, HeldCoverChunksAreSkippedOnlyWithTheirMask) {
   EXPECT_EQ(resent[0].key, masked->key);
   EXPECT_EQ(resent[0].coarser_mask, masked->coarser_mask);
   EXPECT_EQ(resent[0].hash, masked->hash);
-  client.Close();
-  const ServerProcess::Stopped stopped = server.Stop();
+  client_.Close();
+  const ServerProcess::Stopped stopped = server_.Stop();
   EXPECT_EQ(stopped.stats["chunks_skipped"], 2 * total - 1);
 }
 

@@ -22,8 +22,8 @@ struct GenerateRun {
   nlohmann::json stats;
 };
 
-// generate --lod 16,32 over spawn +- 128 m (x, z) and +- 64 m (y), with `extra` flags.
-GenerateRun RunLod(const std::string& name, const std::vector<std::string>& extra) {
+// generate over spawn +- 128 m (x, z) and +- 64 m (y) with `flags`.
+GenerateRun RunGenerate(const std::string& name, const std::vector<std::string>& flags) {
   const Expected<WorldSpec> spec = LoadWorldSpec("default");
   EXPECT_TRUE(spec.has_value());
   const Expected<World> world = World::Build(*spec);
@@ -32,13 +32,20 @@ GenerateRun RunLod(const std::string& name, const std::vector<std::string>& extr
                    hi = s + glm::dvec3(128, 64, 128);
   const std::string json = TestFile(name + ".json");
   std::remove(json.c_str());
-  std::vector<std::string> argv = {CAVE_CLIENT_BIN, "generate", "--lod",   "16,32",   "--box",
-                                   Num(lo.x),       Num(lo.y),  Num(lo.z), Num(hi.x), Num(hi.y),
+  std::vector<std::string> argv = {CAVE_CLIENT_BIN, "generate", "--box",   Num(lo.x),
+                                   Num(lo.y),       Num(lo.z),  Num(hi.x), Num(hi.y),
                                    Num(hi.z),       "--stats",  json,      "--quiet"};
-  argv.insert(argv.end(), extra.begin(), extra.end());
+  argv.insert(argv.end(), flags.begin(), flags.end());
   GenerateRun run{RunProgram(argv, milliseconds(300000), TestFile(name + ".err")), {}};
   if (run.result.exit_code == 0) run.stats = nlohmann::json::parse(ReadFile(json));
   return run;
+}
+
+// The same with --lod 16,32 first, then `extra`.
+GenerateRun RunLod(const std::string& name, const std::vector<std::string>& extra) {
+  std::vector<std::string> flags = {"--lod", "16,32"};
+  flags.insert(flags.end(), extra.begin(), extra.end());
+  return RunGenerate(name, flags);
 }
 
 // The cover holds three levels, welds into a closed manifold but for its outer boundary,
@@ -69,20 +76,10 @@ TEST(GenerateCommandTest, LodCoverIsSeamlessAndThreadIndependent) {
 TEST(GenerateCommandTest, LodLevelZeroChunksWithoutCoarserNeighboursArePlainChunks) {
   const GenerateRun lod = RunLod("lod_plain", {"--threads", "2"});
   ASSERT_EQ(lod.result.exit_code, 0) << lod.result.err;
-  // The same box without --lod: ReadLodFlags is not given, so every chunk is level 0.
-  const Expected<WorldSpec> spec = LoadWorldSpec("default");
-  ASSERT_TRUE(spec.has_value());
-  const Expected<World> world = World::Build(*spec);
-  ASSERT_TRUE(world.has_value());
-  const glm::dvec3 s = world->spawn(), lo = s - glm::dvec3(128, 64, 128),
-                   hi = s + glm::dvec3(128, 64, 128);
-  const std::string json = TestFile("plain.json");
-  const ProgramResult plain_run =
-      RunProgram({CAVE_CLIENT_BIN, "generate", "--box", Num(lo.x), Num(lo.y), Num(lo.z), Num(hi.x),
-                  Num(hi.y), Num(hi.z), "--threads", "2", "--stats", json, "--quiet"},
-                 milliseconds(300000), TestFile("plain.err"));
-  ASSERT_EQ(plain_run.exit_code, 0) << plain_run.err;
-  const nlohmann::json plain = nlohmann::json::parse(ReadFile(json));
+  // The same box without --lod: every chunk is level 0.
+  const GenerateRun plain_run = RunGenerate("plain", {"--threads", "2"});
+  ASSERT_EQ(plain_run.result.exit_code, 0) << plain_run.result.err;
+  const nlohmann::json& plain = plain_run.stats;
   size_t same = 0, banded_differ = 0;
   for (const auto& [name, hash] : lod.stats["chunk_hashes"].items()) {
     if (name.find('@') != std::string::npos) continue;  // coarse
