@@ -10,14 +10,6 @@
 
 namespace cave {
 
-GeneratedRegion GenerateRegion(const WorldField& field, const std::vector<ChunkKey>& keys,
-                               int threads, bool progress) {
-  std::vector<CoverChunk> chunks;
-  chunks.reserve(keys.size());
-  for (const ChunkKey& k : keys) chunks.push_back({k, 0});
-  return GenerateRegion(field, chunks, threads, progress);
-}
-
 GeneratedRegion GenerateRegion(const WorldField& field, const std::vector<CoverChunk>& keys,
                                int threads, bool progress) {
   assert(threads >= 1);

@@ -21,11 +21,8 @@ struct GeneratedRegion {
   double seconds = 0;
 };
 
-// Generates `keys` on `threads` (>= 1, asserted) threads; `progress`: a line on stderr
-// redrawn every 200 ms.
-GeneratedRegion GenerateRegion(const WorldField& field, const std::vector<ChunkKey>& keys,
-                               int threads, bool progress);
-// The same for the chunks of a cover, each made for its coarser mask (lod_cover.h).
+// Generates `chunks` (each for its coarser mask, lod_cover.h; 0 for a plain region) on
+// `threads` (>= 1, asserted) threads; `progress`: a line on stderr redrawn every 200 ms.
 GeneratedRegion GenerateRegion(const WorldField& field, const std::vector<CoverChunk>& chunks,
                                int threads, bool progress);
 
