@@ -167,25 +167,37 @@ void ChunkPipeline::SmoothAndNormals() {
   }
   const WorldField& field = field_->AtLevel(key_.level);
   const WorldField* coarse = mask_ != 0 ? &field_->AtLevel(key_.level + 1) : nullptr;
-  for (WorldField::PointCache& c : point_cache_) c.valid = false;  // Bind may change fields
+  for (ProjectionScratch& p : projection_scratch_) p.field.Clear();  // Bind may change fields
   const Occupancy occ{&window_, origin_, band()};
   smooth_next_ = mesh_.positions;
+  // Group 0: projected at the chunk's level; group 1: in the coarser lattice.
+  for (auto& g : project_group_) g.vertices.clear();
   for (size_t v = 0; v < mesh_.positions.size(); ++v) {
     if (project_[v] == 0) continue;
-    const glm::dvec3& p = mesh_.positions[v];
     const glm::ivec3 key2 = lattice_.vertices[v].key2;
     bool in_band = coarse != nullptr && (key2.x & 1) == 0 && (key2.y & 1) == 0 && (key2.z & 1) == 0;
     const glm::ivec3 corner = key2 / 2;
     for (int k = 0; k < 8 && in_band; ++k)
       in_band = occ.Coarse(corner - glm::ivec3(k & 1, (k >> 1) & 1, (k >> 2) & 1));
-    if (in_band) {
-      // Halving and doubling are exact: the coarser chunk's q and result, bit for bit.
-      smooth_next_[v] = 2.0 * ProjectOntoSurface(*coarse, 0.5 * p, normals_[v],
-                                                 kSurfaceProjectionSteps, &point_cache_[1]);
-    } else {
-      smooth_next_[v] =
-          ProjectOntoSurface(field, p, normals_[v], kSurfaceProjectionSteps, &point_cache_[0]);
+    project_group_[in_band ? 1 : 0].vertices.push_back(static_cast<uint32_t>(v));
+  }
+  for (int g = 0; g < 2; ++g) {
+    ProjectGroup& group = project_group_[g];
+    const size_t count = group.vertices.size();
+    if (count == 0) continue;
+    group.q.resize(count);
+    group.n.resize(count);
+    group.out.resize(count);
+    // Halving and doubling are exact: the coarser chunk's q and result, bit for bit.
+    const double to_lattice = g == 0 ? 1.0 : 0.5;
+    for (size_t k = 0; k < count; ++k) {
+      group.q[k] = to_lattice * mesh_.positions[group.vertices[k]];
+      group.n[k] = normals_[group.vertices[k]];
     }
+    ProjectOntoSurface(g == 0 ? field : *coarse, group.q.data(), group.n.data(), count,
+                       kSurfaceProjectionSteps, group.out.data(), &projection_scratch_[g]);
+    for (size_t k = 0; k < count; ++k)
+      smooth_next_[group.vertices[k]] = g == 0 ? group.out[k] : 2.0 * group.out[k];
   }
   mesh_.positions.swap(smooth_next_);
   ComputeVertexNormals(mesh_, NormalWeighting::kInverseArea, &normals_scratch_, &normals_);

@@ -28,6 +28,7 @@
 #include "common/chunk/chunk_faces.h"
 #include "common/chunk/chunk_generator.h"
 #include "common/chunk/coarse_band.h"
+#include "common/chunk/surface_projection.h"
 #include "common/mesh/mesh.h"
 #include "common/octree/voxel_grid.h"
 #include "common/surface/boundary_face.h"
@@ -104,7 +105,14 @@ class ChunkPipeline {
   std::vector<glm::dvec3> smooth_next_;
   NormalsScratch normals_scratch_;
   std::vector<glm::dvec3> normals_;
-  WorldField::PointCache point_cache_[2];  // the chunk's level and the next coarser
+  // Projection (surface_projection.h) of the chunk's level's vertices (0) and of the
+  // coarser chunk's (1): their vertex indices, lattice points, normals and results.
+  struct ProjectGroup {
+    std::vector<uint32_t> vertices;
+    std::vector<glm::dvec3> q, n, out;
+  };
+  ProjectGroup project_group_[2];
+  ProjectionScratch projection_scratch_[2];
   std::vector<uint8_t> project_;           // per vertex: needed by the chunk's output
   std::vector<uint32_t> remap_, used_;
   GeneratedChunk result_;

@@ -24,6 +24,7 @@
 // Thread safety: pure over caller-owned data (the field is thread-safe).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -38,12 +39,26 @@ namespace cave {
 // beside the smoothing's own error (tenths of a voxel); 8 field evaluations per vertex.
 inline constexpr int kSurfaceProjectionSteps = 6;
 
-// The point of the segment q - 0.5 n .. q + 0.5 n (lattice units of `field`'s level)
-// where `field` changes material, by `steps` bisection steps, or q itself if both ends
-// have the same material (also for n = 0). `cache`: the caller's point cache for
-// IsStoneAtLattice (one per thread; it does not change the result). Precondition:
-// steps >= 0.
-glm::dvec3 ProjectOntoSurface(const WorldField& field, const glm::dvec3& q, const glm::dvec3& n,
-                              int steps, WorldField::PointCache* cache);
+// Caller-kept buffers of ProjectOntoSurface (one per thread, reused from call to call;
+// the field's point scratch remembers candidate primitives per voxel, see
+// WorldField::PointScratch for when to Clear it).
+struct ProjectionScratch {
+  WorldField::PointScratch field;
+  std::vector<glm::dvec3> points;
+  std::vector<uint8_t> stone, lo_stone;
+  std::vector<double> lo, hi;
+  std::vector<uint32_t> active;
+};
+
+// For each i in [0, count): out[i] = the point of the segment q[i] - 0.5 n[i] ..
+// q[i] + 0.5 n[i] (lattice units of `field`'s level) where `field` changes material, by
+// `steps` bisection steps, or q[i] itself if both ends have the same material (also for
+// n[i] = 0). The bisection runs for all segments at once, one round of field
+// evaluations per step (WorldField's batch IsStoneAtLattice: SIMD noise), with each
+// segment's points and arithmetic those of a bisection run alone, so the result is a
+// pure function of (q[i], n[i]) bit for bit, whatever else is in the batch (tested
+// against a one-point bisection). out must not overlap q or n. Precondition: steps >= 0.
+void ProjectOntoSurface(const WorldField& field, const glm::dvec3* q, const glm::dvec3* n,
+                        size_t count, int steps, glm::dvec3* out, ProjectionScratch* scratch);
 
 }  // namespace cave

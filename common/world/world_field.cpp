@@ -41,6 +41,26 @@ void OrBits(uint64_t* row, int words, int x0, uint32_t bits) {
   if (shift > 32 && w + 1 < words) row[w + 1] |= v >> (64 - shift);
 }
 
+// The voxel holding lattice point `l` (floor per axis) in *voxel; false for a point
+// outside the int32 voxel range or not finite (the outside of the world: stone).
+bool LatticeVoxel(const glm::dvec3& l, glm::ivec3* voxel) {
+  for (int a = 0; a < 3; ++a) {
+    const double f = std::floor(l[a]);
+    if (!(std::abs(f) < 2147483647.0)) return false;  // also NaN
+    (*voxel)[a] = static_cast<int>(f);
+  }
+  return true;
+}
+
+// PointScratch's entry of a cell: a multiplicative hash of the three coordinates, top 8
+// bits (256 entries).
+size_t PointSlot(const glm::ivec3& v) {
+  const uint32_t h = static_cast<uint32_t>(v.x) * 0x9E3779B1u ^
+                     static_cast<uint32_t>(v.y) * 0x85EBCA77u ^
+                     static_cast<uint32_t>(v.z) * 0xC2B2AE3Du;
+  return h >> 24;
+}
+
 }  // namespace
 
 // A candidate primitive of one brick, with what the block tests need resolved once.
@@ -155,23 +175,102 @@ bool WorldField::IsStone(const glm::ivec3& voxel) const {
 }
 
 bool WorldField::IsStoneAtLattice(const glm::dvec3& lattice) const {
-  PointCache cache;
-  return IsStoneAtLattice(lattice, &cache);
+  glm::ivec3 voxel;
+  if (!LatticeVoxel(lattice, &voxel)) return true;
+  std::vector<uint32_t> candidates;
+  world_.PrimitivesNear(VoxelBoxMetres(voxel, glm::ivec3(1), voxel_size_), &candidates);
+  return EvaluatePoint(lattice, candidates, nullptr);
 }
 
-bool WorldField::IsStoneAtLattice(const glm::dvec3& lattice, PointCache* cache) const {
-  glm::ivec3 voxel;
-  for (int a = 0; a < 3; ++a) {
-    const double f = std::floor(lattice[a]);
-    if (!(std::abs(f) < 2147483647.0)) return true;  // also NaN
-    voxel[a] = static_cast<int>(f);
+void WorldField::PointScratch::Clear() {
+  owner = nullptr;
+  for (Entry& e : entries) e.valid = false;
+}
+
+void WorldField::IsStoneAtLattice(const glm::dvec3* lattice, size_t n, uint8_t* stone,
+                                  PointScratch* s) const {
+  static_assert(PointScratch::kEntries == 256, "PointSlot gives 8 bits");
+  if (s->owner != this) {
+    s->Clear();
+    s->owner = this;
   }
-  if (!cache->valid || cache->voxel != voxel) {
-    world_.PrimitivesNear(VoxelBoxMetres(voxel, glm::ivec3(1), voxel_size_), &cache->candidates);
-    cache->voxel = voxel;
-    cache->valid = true;
+  for (auto* v : {&s->px, &s->py, &s->pz, &s->t}) v->clear();
+  for (auto* v : {&s->index, &s->formations_begin, &s->formations_end}) v->clear();
+  s->formations.clear();
+  const auto formation_holds = [&](const SpeleothemField* const* f, size_t count,
+                                   const glm::dvec3& l) {
+    // Fig. 5.4, as EvaluatePoint: in level-0 lattice units.
+    for (size_t k = 0; k < count; ++k)
+      if (f[k]->IsStone(l * level_scale_)) return true;
+    return false;
+  };
+  for (size_t i = 0; i < n; ++i) {
+    const glm::dvec3& l = lattice[i];
+    glm::ivec3 voxel;
+    if (!LatticeVoxel(l, &voxel)) {
+      stone[i] = 1;
+      continue;
+    }
+    // >> floors (C++20 shifts of negative ints are arithmetic).
+    const glm::ivec3 cell(voxel.x >> PointScratch::kCellShift, voxel.y >> PointScratch::kCellShift,
+                          voxel.z >> PointScratch::kCellShift);
+    PointScratch::Entry& e = s->entries[PointSlot(cell)];
+    if (!e.valid || e.cell != cell) {
+      // The cell's cube in doubles (cell * 8 + 8 may not fit an int); it holds every
+      // voxel cube of the cell, so the primitives meeting a voxel's are among these.
+      constexpr double kCell = 1 << PointScratch::kCellShift;
+      const glm::dvec3 lo = glm::dvec3(cell) * kCell;
+      world_.PrimitivesNear({lo * voxel_size_, (lo + kCell) * voxel_size_}, &s->near);
+      e.candidates.clear();
+      for (uint32_t c : s->near) {
+        const WorldPrimitive& prim = world_.primitives()[c];
+        PointScratch::Candidate cand{&prim, {}, world_.Speleothems(c)};
+        ShapeBounds(prim.shape, &cand.box.lo, &cand.box.hi);
+        e.candidates.push_back(cand);
+      }
+      e.cell = cell;
+      e.valid = true;
+    }
+    // EvaluatePoint's expressions, in its order, over the voxel's candidates.
+    const Aabb voxel_box = VoxelBoxMetres(voxel, glm::ivec3(1), voxel_size_);
+    const glm::dvec3 p = l * voxel_size_;
+    const size_t formations_begin = s->formations.size();
+    double t = 1.0;
+    for (const PointScratch::Candidate& c : e.candidates) {
+      if (!c.box.Intersects(voxel_box)) continue;
+      t = std::min(t, Remap(NormalisedDistance(c.prim->shape, p), c.prim->core));
+      if (c.formations != nullptr) s->formations.push_back(c.formations);
+    }
+    const size_t formations_end = s->formations.size();
+    if (t >= 1.0) {
+      stone[i] = 1;
+      s->formations.resize(formations_begin);
+    } else if (t <= 0.0) {
+      // Bias(0) = 0 is never above the noise (>= 0): only a formation can make it stone,
+      // and no noise sample is needed (as in EvaluateVoxels).
+      stone[i] = formation_holds(s->formations.data() + formations_begin,
+                                 formations_end - formations_begin, l);
+      s->formations.resize(formations_begin);
+    } else {
+      stone[i] = 0;
+      s->px.push_back(p.x);
+      s->py.push_back(p.y);
+      s->pz.push_back(p.z);
+      s->t.push_back(t);
+      s->index.push_back(static_cast<uint32_t>(i));
+      s->formations_begin.push_back(static_cast<uint32_t>(formations_begin));
+      s->formations_end.push_back(static_cast<uint32_t>(formations_end));
+    }
   }
-  return EvaluatePoint(lattice, cache->candidates, nullptr);
+  const size_t m = s->t.size();
+  s->noise.resize(m);
+  noise_batch_.Sample(s->px.data(), s->py.data(), s->pz.data(), m, s->noise.data());
+  for (size_t k = 0; k < m; ++k) {
+    const uint32_t i = s->index[k];
+    stone[i] = BiasWith(s->t[k], bias_exponent_) > s->noise[k] ||
+               formation_holds(s->formations.data() + s->formations_begin[k],
+                               s->formations_end[k] - s->formations_begin[k], lattice[i]);
+  }
 }
 
 void WorldField::EvaluateVoxels(const glm::ivec3& lo, size_t cand_begin, size_t cand_end,

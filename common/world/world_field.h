@@ -94,16 +94,52 @@ class WorldField {
   // of the world). Thread-safe.
   bool IsStoneAtLattice(const glm::dvec3& lattice) const;
 
-  // The same for a caller that asks about many points, often several in one voxel: the
-  // candidate primitives of a voxel are kept in *cache and looked up again only when
-  // the point's voxel changes. `cache` belongs to the caller, one per thread; a fresh
-  // PointCache is empty. The result is IsStoneAtLattice(lattice) whatever the cache held.
-  struct PointCache {
-    bool valid = false;
-    glm::ivec3 voxel{0};
-    std::vector<uint32_t> candidates;
+  // IsStoneAtLattice over many points, for a caller that asks about thousands at once
+  // (surface_projection.h): stone[i] = IsStoneAtLattice(lattice[i]) bit for bit, for i in
+  // [0, n). The noise of the points it needs is taken in batches through the SIMD kernel
+  // (noise_batch.h, the same bits as FractalNoise::Sample), the bias through BiasWith
+  // (Bias's bits), and the candidate primitives of a voxel from a small cache in
+  // *scratch, so points that share a voxel look them up once. `scratch` belongs to the
+  // caller (one per thread, reused from call to call, about 10 KiB plus the lists); it
+  // remembers which field filled it and forgets its entries when another field uses it. A scratch must be Clear()ed
+  // before it is used with a field created where a destroyed one was (the same address).
+  // Thread-safe (the field); the arrays must not overlap.
+  class PointScratch {
+   public:
+    void Clear();
+
+   private:
+    friend class WorldField;
+    // The primitives near a cell of 8^3 voxels (World::PrimitivesNear of the cell's
+    // cube): a superset of every one of its voxels' candidates, from which a point takes
+    // those whose bounds meet its voxel's cube, the very list IsStoneAtLattice(lattice)
+    // looks up, in the same (ascending) order.
+    struct Candidate {
+      const WorldPrimitive* prim;
+      Aabb box;  // its bounds, as the primitive index holds them
+      const SpeleothemField* formations;  // or null
+    };
+    struct Entry {
+      bool valid = false;
+      glm::ivec3 cell{0};
+      std::vector<Candidate> candidates;
+    };
+    static constexpr int kCellShift = 3;
+    // Direct-mapped on the cell; 256 entries hold the cells of a chunk's window (5^3 to
+    // 7^3 of them), which every round of a projection sweeps.
+    static constexpr size_t kEntries = 256;
+    const WorldField* owner = nullptr;
+    std::array<Entry, kEntries> entries;
+    // Points whose t is in (0, 1), awaiting the noise: metres, t, index, and their
+    // entries' formations (a range of `formations`).
+    std::vector<double> px, py, pz, t, noise;
+    std::vector<uint32_t> index, formations_begin, formations_end;
+    std::vector<const SpeleothemField*> formations;
+    std::vector<uint32_t> near;  // PrimitivesNear's answer on a miss
   };
-  bool IsStoneAtLattice(const glm::dvec3& lattice, PointCache* cache) const;
+  void IsStoneAtLattice(const glm::dvec3* lattice, size_t n, uint8_t* stone,
+                        PointScratch* scratch) const;
+
   double voxel_size() const { return voxel_size_; }
 
   // Classifies the voxel box [lo, lo + size) into *grid (resized to size, storage

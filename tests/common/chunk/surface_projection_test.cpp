@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <vector>
 
@@ -81,35 +82,102 @@ TEST(SurfaceProjection, VerticesLieOnTheFieldsSurface) {
   }
 }
 
+// A bisection of one segment, written out point by point with the one-point rule
+// (WorldField::IsStoneAtLattice(lattice)): what the batch must reproduce bit for bit.
+glm::dvec3 OnePointBisection(const WorldField& field, const glm::dvec3& q, const glm::dvec3& n,
+                             int steps) {
+  double lo = -0.5, hi = 0.5;
+  const bool lo_stone = field.IsStoneAtLattice(q + lo * n);
+  if (field.IsStoneAtLattice(q + hi * n) == lo_stone) return q;
+  for (int i = 0; i < steps; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (field.IsStoneAtLattice(q + mid * n) == lo_stone ? lo : hi) = mid;
+  }
+  return q + (0.5 * (lo + hi)) * n;
+}
+
+// Segments half a voxel off a generated chunk's vertices along their encoded normals (a
+// crossing lies within each), plus ones deep in the rock, with a zero normal, and
+// non-finite.
+void Segments(const WorldField& field, std::vector<glm::dvec3>* q, std::vector<glm::dvec3>* n) {
+  const GeneratedChunk c = GenerateChunk(field, ChunkKey(0, 0, 0));
+  ASSERT_GT(c.mesh.positions.size(), 100u);
+  for (size_t i = 0; i < c.mesh.positions.size(); ++i) {
+    const glm::dvec3 d = DecodeOctahedral(c.mesh.normals[i]);
+    q->push_back(glm::dvec3(c.mesh.WorldPosition(i)) / double(kPositionScale) + 0.2 * d);
+    n->push_back(d);
+  }
+  q->push_back(glm::dvec3(-40.0, -40.0, -40.0));
+  n->push_back(glm::dvec3(0, 1, 0));
+  q->push_back(glm::dvec3(3.5, 3.5, 3.5));
+  n->push_back(glm::dvec3(0.0));
+  q->push_back(glm::dvec3(std::nan(""), 3.5, 3.5));
+  n->push_back(glm::dvec3(0, 1, 0));
+}
+
 // The point found is a material change: just inside it along n the material is that of
 // the segment's start, just past it the other one (within the 1/128-voxel tolerance).
 TEST(SurfaceProjection, ProjectOntoSurfaceBracketsACrossing) {
   const World world = MustBuild(Spec(true));
   const WorldField field(world);
-  const GeneratedChunk c = GenerateChunk(field, ChunkKey(0, 0, 0));
-  ASSERT_GT(c.mesh.positions.size(), 100u);
-  WorldField::PointCache scratch;
+  std::vector<glm::dvec3> q, n;
+  Segments(field, &q, &n);
+  std::vector<glm::dvec3> p(q.size());
+  ProjectionScratch scratch;
+  ProjectOntoSurface(field, q.data(), n.data(), q.size(), kSurfaceProjectionSteps, p.data(),
+                     &scratch);
   size_t moved = 0, bracketed = 0;
-  for (size_t i = 0; i < c.mesh.positions.size(); ++i) {
-    // Start half a voxel off the mesh along the encoded normal: a crossing lies within
-    // the segment, and the projection must bracket it.
-    const glm::dvec3 n = DecodeOctahedral(c.mesh.normals[i]);
-    const glm::dvec3 q = glm::dvec3(c.mesh.WorldPosition(i)) / double(kPositionScale) + 0.2 * n;
-    const glm::dvec3 p = ProjectOntoSurface(field, q, n, kSurfaceProjectionSteps, &scratch);
-    if (p == q) continue;
+  for (size_t i = 0; i + 3 < q.size(); ++i) {
+    if (p[i] == q[i]) continue;
     ++moved;
     const double tol = std::ldexp(1.0, -kSurfaceProjectionSteps - 1) * 1.0001;
-    const bool a = field.IsStoneAtLattice(p - tol * n, &scratch);
-    const bool b = field.IsStoneAtLattice(p + tol * n, &scratch);
-    bracketed += a != b;
+    bracketed += field.IsStoneAtLattice(p[i] - tol * n[i]) != field.IsStoneAtLattice(p[i] + tol * n[i]);
   }
-  EXPECT_GT(moved, c.mesh.positions.size() / 2);
+  EXPECT_GT(moved, q.size() / 2);
   EXPECT_EQ(bracketed, moved);
-  // Without a crossing within half a voxel the point stays (deep in the rock here).
-  const glm::dvec3 rock(-40.0, -40.0, -40.0);
-  EXPECT_EQ(ProjectOntoSurface(field, rock, glm::dvec3(0, 1, 0), 6, &scratch), rock);
-  EXPECT_EQ(ProjectOntoSurface(field, glm::dvec3(3.5, 3.5, 3.5), glm::dvec3(0.0), 6, &scratch),
-            glm::dvec3(3.5, 3.5, 3.5));
+  // Without a crossing within half a voxel the point stays (deep in the rock, no normal,
+  // a non-finite point: the outside, stone at both ends).
+  for (size_t i = q.size() - 3; i < q.size(); ++i) {
+    EXPECT_EQ(std::memcmp(&p[i], &q[i], sizeof(glm::dvec3)), 0) << i;
+  }
+}
+
+// The batch is the one-point bisection bit for bit, whatever else is in the batch: all
+// segments at once, in reverse order, one at a time, and with the scratch handed from
+// field to field (level 0, level 1, level 0 again).
+TEST(SurfaceProjection, BatchIsTheOnePointBisectionBitForBit) {
+  const World world = MustBuild(Spec(true));
+  const WorldField field(world);
+  std::vector<glm::dvec3> q, n;
+  Segments(field, &q, &n);
+  ProjectionScratch scratch;
+  for (int level : {0, 1, 0}) {
+    const WorldField& f = field.AtLevel(level);
+    const double to_lattice = std::ldexp(1.0, -level);
+    std::vector<glm::dvec3> lq(q.size()), expected(q.size());
+    for (size_t i = 0; i < q.size(); ++i) {
+      lq[i] = to_lattice * q[i];
+      expected[i] = OnePointBisection(f, lq[i], n[i], kSurfaceProjectionSteps);
+    }
+    std::vector<glm::dvec3> all(q.size()), reversed(q.size()), single(q.size());
+    ProjectOntoSurface(f, lq.data(), n.data(), q.size(), kSurfaceProjectionSteps, all.data(),
+                       &scratch);
+    std::vector<glm::dvec3> rq(lq.rbegin(), lq.rend()), rn(n.rbegin(), n.rend());
+    ProjectOntoSurface(f, rq.data(), rn.data(), q.size(), kSurfaceProjectionSteps,
+                       reversed.data(), &scratch);
+    for (size_t i = 0; i < q.size(); ++i)
+      ProjectOntoSurface(f, &lq[i], &n[i], 1, kSurfaceProjectionSteps, &single[i], &scratch);
+    size_t differences = 0, moved = 0;
+    for (size_t i = 0; i < q.size(); ++i) {
+      const size_t r = q.size() - 1 - i;
+      differences += std::memcmp(&all[i], &expected[i], sizeof(glm::dvec3)) != 0;
+      differences += std::memcmp(&reversed[r], &expected[i], sizeof(glm::dvec3)) != 0;
+      differences += std::memcmp(&single[i], &expected[i], sizeof(glm::dvec3)) != 0;
+      moved += !(expected[i] == lq[i]);
+    }
+    EXPECT_EQ(differences, 0u) << "level " << level;
+    EXPECT_GT(moved, q.size() / 4) << "level " << level;
+  }
 }
 
 // Level-0 regions and level-1 regions weld without a crack with projection on (the

@@ -1,6 +1,8 @@
 #include "common/world/world_field.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <tuple>
 #include <vector>
@@ -45,27 +47,61 @@ TEST(WorldField, BlockDecisionsAgreeWithThePerVoxelRule) {
 TEST(WorldField, PointRuleAtVoxelCentresIsTheVoxelRule) {
   const World world = MustBuild(TwoChamberSpec());
   const WorldField field(world);
+  WorldField::PointScratch scratch;  // handed from level to level
   for (int level : {0, 1}) {
     const WorldField& f = field.AtLevel(level);
     const glm::ivec3 lo = glm::ivec3(-6, -6, -6) >> level, hi = glm::ivec3(50, 30, 36) >> level;
     size_t differences = 0, stone = 0, total = 0;
-    WorldField::PointCache cache;
+    std::vector<glm::dvec3> centres;
+    std::vector<uint8_t> expected;
     for (int z = lo.z; z < hi.z; ++z)
       for (int y = lo.y; y < hi.y; ++y)
         for (int x = lo.x; x < hi.x; ++x) {
           const glm::ivec3 v(x, y, z);
           const bool s = f.IsStone(v);
-          differences += f.IsStoneAtLattice(glm::dvec3(v) + 0.5, &cache) != s;
           differences += f.IsStoneAtLattice(glm::dvec3(v) + 0.5) != s;
+          centres.push_back(glm::dvec3(v) + 0.5);
+          expected.push_back(s);
           stone += s;
           ++total;
         }
+    std::vector<uint8_t> batch(centres.size());
+    f.IsStoneAtLattice(centres.data(), centres.size(), batch.data(), &scratch);
+    EXPECT_EQ(batch, expected) << "level " << level;
     EXPECT_EQ(differences, 0u) << "level " << level;
     EXPECT_GT(stone, total / 10) << "level " << level;
     EXPECT_LT(stone, total - total / 50) << "level " << level;
   }
   EXPECT_TRUE(field.IsStoneAtLattice(glm::dvec3(std::nan(""), 0.0, 0.0)));
   EXPECT_TRUE(field.IsStoneAtLattice(glm::dvec3(0.0, 1e300, 0.0)));
+}
+
+// Off the lattice the batch is the one-point rule too: pseudo-random points (several per
+// voxel, many in the chambers' shells where the noise decides, some beyond the world's
+// voxel range), in one batch and again in another order with the same scratch.
+TEST(WorldField, PointBatchIsTheOnePointRule) {
+  const World world = MustBuild(TwoChamberSpec());
+  const WorldField field(world);
+  Prng prng(99);
+  std::vector<glm::dvec3> points;
+  for (int i = 0; i < 60000; ++i)
+    points.push_back(glm::dvec3(-2.0 + 52.0 * prng.Uniform01(), -2.0 + 28.0 * prng.Uniform01(),
+                                -2.0 + 36.0 * prng.Uniform01()));
+  points.push_back(glm::dvec3(0.0, -1e300, 0.0));
+  points.push_back(glm::dvec3(std::nan(""), 0.0, 0.0));
+  points.push_back(glm::dvec3(0.0, 0.0, std::numeric_limits<double>::infinity()));
+  std::vector<uint8_t> expected;
+  for (const glm::dvec3& p : points) expected.push_back(field.IsStoneAtLattice(p));
+  WorldField::PointScratch scratch;
+  std::vector<uint8_t> batch(points.size());
+  field.IsStoneAtLattice(points.data(), points.size(), batch.data(), &scratch);
+  EXPECT_EQ(batch, expected);
+  std::vector<glm::dvec3> reversed(points.rbegin(), points.rend());
+  field.IsStoneAtLattice(reversed.data(), reversed.size(), batch.data(), &scratch);
+  EXPECT_EQ(std::vector<uint8_t>(batch.rbegin(), batch.rend()), expected);
+  const size_t stone = static_cast<size_t>(std::count(expected.begin(), expected.end(), 1));
+  EXPECT_GT(stone, points.size() / 10);
+  EXPECT_LT(stone, points.size() - points.size() / 10);
 }
 
 TEST(WorldField, RockAndChamberCoresCostNoNoise) {
