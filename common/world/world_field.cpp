@@ -52,13 +52,13 @@ bool LatticeVoxel(const glm::dvec3& l, glm::ivec3* voxel) {
   return true;
 }
 
-// PointScratch's entry of a cell: a multiplicative hash of the three coordinates, top 8
-// bits (256 entries).
+// PointScratch's entry of a cell: a multiplicative hash of the three coordinates, top 12
+// bits (4096 entries).
 size_t PointSlot(const glm::ivec3& v) {
   const uint32_t h = static_cast<uint32_t>(v.x) * 0x9E3779B1u ^
                      static_cast<uint32_t>(v.y) * 0x85EBCA77u ^
                      static_cast<uint32_t>(v.z) * 0xC2B2AE3Du;
-  return h >> 24;
+  return h >> 20;
 }
 
 }  // namespace
@@ -185,11 +185,74 @@ bool WorldField::IsStoneAtLattice(const glm::dvec3& lattice) const {
 void WorldField::PointScratch::Clear() {
   owner = nullptr;
   for (Entry& e : entries) e.valid = false;
+  spare.valid = false;
+}
+
+void WorldField::FillPointEntry(const glm::ivec3& cell, PointScratch* s,
+                                PointScratch::Entry* e) const {
+  // The cell's cube in doubles (cell * 8 + 8 may not fit an int); it holds every voxel
+  // cube of the cell, so the primitives meeting a voxel's are among these.
+  constexpr double kCell = 1 << PointScratch::kCellShift;
+  const glm::dvec3 lo = glm::dvec3(cell) * kCell;
+  world_.PrimitivesNear({lo * voxel_size_, (lo + kCell) * voxel_size_}, &s->near);
+  const glm::dvec3 centre = (lo + 0.5 * kCell) * voxel_size_;
+  const double r = 0.5 * kCell * voxel_size_ * std::sqrt(3.0) * (1.0 + kSlack);
+  e->candidates.clear();
+  e->formations.clear();
+  for (uint32_t c : s->near) {
+    const WorldPrimitive& prim = world_.primitives()[c];
+    Aabb box;
+    ShapeBounds(prim.shape, &box.lo, &box.hi);
+    if (const SpeleothemField* f = world_.Speleothems(c)) e->formations.push_back({box, f});
+    const double reach = NormalisedDistanceLipschitz(prim.shape) * r;
+    const double bound = Remap(NormalisedDistance(prim.shape, centre) - reach - kSlack, prim.core);
+    if (bound < 1.0) e->candidates.push_back({&prim, box, bound});
+  }
+  std::sort(e->candidates.begin(), e->candidates.end(),
+            [](const auto& x, const auto& y) { return x.bound < y.bound; });
+  e->cell = cell;
+  e->valid = true;
+}
+
+void WorldField::EvaluateGroup(const PointScratch::Entry& e, const glm::dvec3* lattice,
+                               const uint32_t* points, size_t count, PointScratch* s) const {
+  // EvaluatePoint's t over each point's voxel candidates (min does not depend on the
+  // order); a candidate is skipped where its bound is at or above the point's t so far
+  // (it cannot lower it) and where its bounds miss the point's voxel cube.
+  s->gp.resize(count);
+  s->gbox.resize(count);
+  for (size_t k = 0; k < count; ++k) {
+    const uint32_t i = points[k];
+    s->gp[k] = lattice[i] * voxel_size_;
+    s->gbox[k] = VoxelBoxMetres(s->voxel[i], glm::ivec3(1), voxel_size_);
+  }
+  double* t = s->gt.data();
+  for (const PointScratch::Candidate& c : e.candidates) {
+    const double core = c.prim->core;
+    std::visit(
+        [&](const auto& shape) {
+          for (size_t k = 0; k < count; ++k) {
+            const uint32_t i = points[k];
+            if (!(c.bound < t[i]) || !c.box.Intersects(s->gbox[k])) continue;
+            t[i] = std::min(t[i], Remap(ShapeDistance(shape, s->gp[k]), core));
+          }
+        },
+        c.prim->shape);
+  }
+  for (size_t k = 0; k < count; ++k) {
+    const uint32_t i = points[k];
+    s->point_formations_begin[i] = static_cast<uint32_t>(s->formations.size());
+    if (t[i] < 1.0) {
+      for (const PointScratch::Formations& f : e.formations)
+        if (f.box.Intersects(s->gbox[k])) s->formations.push_back(f.field);
+    }
+    s->point_formations_end[i] = static_cast<uint32_t>(s->formations.size());
+  }
 }
 
 void WorldField::IsStoneAtLattice(const glm::dvec3* lattice, size_t n, uint8_t* stone,
                                   PointScratch* s) const {
-  static_assert(PointScratch::kEntries == 256, "PointSlot gives 8 bits");
+  static_assert(PointScratch::kEntries == 4096, "PointSlot gives 12 bits");
   if (s->owner != this) {
     s->Clear();
     s->owner = this;
@@ -197,6 +260,8 @@ void WorldField::IsStoneAtLattice(const glm::dvec3* lattice, size_t n, uint8_t* 
   for (auto* v : {&s->px, &s->py, &s->pz, &s->t}) v->clear();
   for (auto* v : {&s->index, &s->formations_begin, &s->formations_end}) v->clear();
   s->formations.clear();
+  s->point_formations_begin.resize(n);
+  s->point_formations_end.resize(n);
   const auto formation_holds = [&](const SpeleothemField* const* f, size_t count,
                                    const glm::dvec3& l) {
     // Fig. 5.4, as EvaluatePoint: in level-0 lattice units.
@@ -204,54 +269,78 @@ void WorldField::IsStoneAtLattice(const glm::dvec3* lattice, size_t n, uint8_t* 
       if (f[k]->IsStone(l * level_scale_)) return true;
     return false;
   };
+  // Pass 1: each point's voxel and cell entry (filled on a miss); points outside the
+  // voxel range are stone at once.
+  s->slot.resize(n);
+  s->group_size.fill(0);
+  s->voxel.resize(n);
   for (size_t i = 0; i < n; ++i) {
-    const glm::dvec3& l = lattice[i];
     glm::ivec3 voxel;
-    if (!LatticeVoxel(l, &voxel)) {
+    if (!LatticeVoxel(lattice[i], &voxel)) {
       stone[i] = 1;
+      s->slot[i] = PointScratch::kEntries;  // no group
       continue;
     }
+    s->voxel[i] = voxel;
     // >> floors (C++20 shifts of negative ints are arithmetic).
     const glm::ivec3 cell(voxel.x >> PointScratch::kCellShift, voxel.y >> PointScratch::kCellShift,
                           voxel.z >> PointScratch::kCellShift);
-    PointScratch::Entry& e = s->entries[PointSlot(cell)];
-    if (!e.valid || e.cell != cell) {
-      // The cell's cube in doubles (cell * 8 + 8 may not fit an int); it holds every
-      // voxel cube of the cell, so the primitives meeting a voxel's are among these.
-      constexpr double kCell = 1 << PointScratch::kCellShift;
-      const glm::dvec3 lo = glm::dvec3(cell) * kCell;
-      world_.PrimitivesNear({lo * voxel_size_, (lo + kCell) * voxel_size_}, &s->near);
-      e.candidates.clear();
-      for (uint32_t c : s->near) {
-        const WorldPrimitive& prim = world_.primitives()[c];
-        PointScratch::Candidate cand{&prim, {}, world_.Speleothems(c)};
-        ShapeBounds(prim.shape, &cand.box.lo, &cand.box.hi);
-        e.candidates.push_back(cand);
-      }
-      e.cell = cell;
-      e.valid = true;
+    const size_t slot = PointSlot(cell);
+    PointScratch::Entry& e = s->entries[slot];
+    s->slot[i] = static_cast<uint16_t>(slot);
+    ++s->group_size[slot];
+    if (e.valid && e.cell == cell) continue;
+    if (s->group_size[slot] > 1) {
+      // Another cell of the same slot in this batch: its points keep the entry they
+      // found; this point is grouped on its own (a collision, rare).
+      --s->group_size[slot];
+      s->slot[i] = PointScratch::kEntries + 1;
+      continue;
     }
-    // EvaluatePoint's expressions, in its order, over the voxel's candidates.
-    const Aabb voxel_box = VoxelBoxMetres(voxel, glm::ivec3(1), voxel_size_);
-    const glm::dvec3 p = l * voxel_size_;
-    const size_t formations_begin = s->formations.size();
-    double t = 1.0;
-    for (const PointScratch::Candidate& c : e.candidates) {
-      if (!c.box.Intersects(voxel_box)) continue;
-      t = std::min(t, Remap(NormalisedDistance(c.prim->shape, p), c.prim->core));
-      if (c.formations != nullptr) s->formations.push_back(c.formations);
-    }
-    const size_t formations_end = s->formations.size();
+    FillPointEntry(cell, s, &e);
+  }
+  // Pass 2: the points grouped by entry (a counting sort), so that each candidate of a
+  // cell is evaluated over all of the cell's points in one loop, its shape type resolved
+  // once (std::visit outside the loop), as EvaluateVoxels does for a 2^3 block.
+  s->order.clear();
+  s->group_begin[0] = 0;
+  for (size_t k = 0; k < PointScratch::kEntries; ++k)
+    s->group_begin[k + 1] = s->group_begin[k] + s->group_size[k];
+  s->order.resize(s->group_begin[PointScratch::kEntries]);
+  std::copy(s->group_begin.begin(), s->group_begin.end() - 1, s->group_fill.begin());
+  for (size_t i = 0; i < n; ++i)
+    if (s->slot[i] < PointScratch::kEntries) s->order[s->group_fill[s->slot[i]]++] = static_cast<uint32_t>(i);
+  s->gt.resize(n);
+  for (size_t i = 0; i < n; ++i) s->gt[i] = 1.0;
+  for (size_t k = 0; k < PointScratch::kEntries; ++k) {
+    if (s->group_size[k] == 0) continue;
+    EvaluateGroup(s->entries[k], lattice, s->order.data() + s->group_begin[k], s->group_size[k], s);
+  }
+  for (size_t i = 0; i < n; ++i) {
+    if (s->slot[i] != PointScratch::kEntries + 1) continue;
+    // The collided ones, each with an entry of its own filled now.
+    const glm::ivec3& voxel = s->voxel[i];
+    const glm::ivec3 cell(voxel.x >> PointScratch::kCellShift, voxel.y >> PointScratch::kCellShift,
+                          voxel.z >> PointScratch::kCellShift);
+    if (!s->spare.valid || s->spare.cell != cell) FillPointEntry(cell, s, &s->spare);
+    const uint32_t one = static_cast<uint32_t>(i);
+    EvaluateGroup(s->spare, lattice, &one, 1, s);
+  }
+  // Pass 3: the rest of the rule per point, in order.
+  for (size_t i = 0; i < n; ++i) {
+    if (s->slot[i] == PointScratch::kEntries) continue;
+    const double t = s->gt[i];
+    const size_t formations_begin = s->point_formations_begin[i];
+    const size_t formations_end = s->point_formations_end[i];
     if (t >= 1.0) {
       stone[i] = 1;
-      s->formations.resize(formations_begin);
     } else if (t <= 0.0) {
       // Bias(0) = 0 is never above the noise (>= 0): only a formation can make it stone,
       // and no noise sample is needed (as in EvaluateVoxels).
       stone[i] = formation_holds(s->formations.data() + formations_begin,
-                                 formations_end - formations_begin, l);
-      s->formations.resize(formations_begin);
+                                 formations_end - formations_begin, lattice[i]);
     } else {
+      const glm::dvec3 p = lattice[i] * voxel_size_;
       stone[i] = 0;
       s->px.push_back(p.x);
       s->py.push_back(p.y);

@@ -113,21 +113,32 @@ class WorldField {
     // The primitives near a cell of 8^3 voxels (World::PrimitivesNear of the cell's
     // cube): a superset of every one of its voxels' candidates, from which a point takes
     // those whose bounds meet its voxel's cube, the very list IsStoneAtLattice(lattice)
-    // looks up, in the same (ascending) order.
+    // looks up. t is their minimum, which does not depend on the order, and a primitive
+    // can only lower it where its remapped distance is below the current minimum: each
+    // keeps a lower bound of that distance over the whole cell (Lipschitz, as
+    // ClassifyBlock bounds a block), the list is sorted by it, and a point stops at the
+    // first bound at or above its t. Primitives whose bound is 1 or more are left out
+    // (they never lower t in the cell); formations are listed apart, since every voxel
+    // candidate's formations are asked, whatever its distance.
     struct Candidate {
       const WorldPrimitive* prim;
-      Aabb box;  // its bounds, as the primitive index holds them
-      const SpeleothemField* formations;  // or null
+      Aabb box;       // its bounds, as the primitive index holds them
+      double bound;   // <= Remap(distance) anywhere in the cell
+    };
+    struct Formations {
+      Aabb box;  // the chamber's bounds
+      const SpeleothemField* field;
     };
     struct Entry {
       bool valid = false;
       glm::ivec3 cell{0};
-      std::vector<Candidate> candidates;
+      std::vector<Candidate> candidates;  // ascending bound
+      std::vector<Formations> formations;
     };
     static constexpr int kCellShift = 3;
-    // Direct-mapped on the cell; 256 entries hold the cells of a chunk's window (5^3 to
-    // 7^3 of them), which every round of a projection sweeps.
-    static constexpr size_t kEntries = 256;
+    // Direct-mapped on the cell; 4096 entries hold the cells of a chunk's window (5^3 to
+    // 7^3 of them, which every round of a projection sweeps) with few collisions.
+    static constexpr size_t kEntries = 4096;
     const WorldField* owner = nullptr;
     std::array<Entry, kEntries> entries;
     // Points whose t is in (0, 1), awaiting the noise: metres, t, index, and their
@@ -136,6 +147,19 @@ class WorldField {
     std::vector<uint32_t> index, formations_begin, formations_end;
     std::vector<const SpeleothemField*> formations;
     std::vector<uint32_t> near;  // PrimitivesNear's answer on a miss
+    // Per point of a call: its voxel, its entry (kEntries: outside the voxel range,
+    // kEntries + 1: its cell collided with another in the call), its t, its formations
+    // (a range of `formations`); the points in entry order; per group its metres and
+    // voxel cube.
+    std::vector<glm::ivec3> voxel;
+    std::vector<uint16_t> slot;
+    std::vector<double> gt;
+    std::vector<uint32_t> point_formations_begin, point_formations_end, order;
+    std::array<uint32_t, kEntries> group_size, group_fill;
+    std::array<uint32_t, kEntries + 1> group_begin;
+    std::vector<glm::dvec3> gp;
+    std::vector<Aabb> gbox;
+    Entry spare;  // a collided point's entry
   };
   void IsStoneAtLattice(const glm::dvec3* lattice, size_t n, uint8_t* stone,
                         PointScratch* scratch) const;
@@ -164,6 +188,11 @@ class WorldField {
   // counts noise samples in *stats if given.
   bool EvaluatePoint(const glm::dvec3& lattice, const std::vector<uint32_t>& candidates,
                      ClassifyStats* stats) const;
+  // The batch IsStoneAtLattice's steps: an entry for `cell`, and t (with the formations
+  // to ask) for `count` points of one entry (indices into lattice).
+  void FillPointEntry(const glm::ivec3& cell, PointScratch* s, PointScratch::Entry* e) const;
+  void EvaluateGroup(const PointScratch::Entry& e, const glm::dvec3* lattice,
+                     const uint32_t* points, size_t count, PointScratch* s) const;
   void ClassifyBlock(const glm::ivec3& lo, int size, size_t cand_begin, size_t cand_end,
                      BrickWork* work) const;
   void EvaluateVoxels(const glm::ivec3& lo, size_t cand_begin, size_t cand_end,

@@ -87,6 +87,11 @@ TEST(WorldField, PointBatchIsTheOnePointRule) {
   for (int i = 0; i < 60000; ++i)
     points.push_back(glm::dvec3(-2.0 + 52.0 * prng.Uniform01(), -2.0 + 28.0 * prng.Uniform01(),
                                 -2.0 + 36.0 * prng.Uniform01()));
+  // Spread wide too: far more 8^3-voxel cells than the scratch has entries, so points of
+  // colliding cells meet in one call.
+  for (int i = 0; i < 20000; ++i)
+    points.push_back(glm::dvec3(-300.0 + 700.0 * prng.Uniform01(), -300.0 + 700.0 * prng.Uniform01(),
+                                -300.0 + 700.0 * prng.Uniform01()));
   points.push_back(glm::dvec3(0.0, -1e300, 0.0));
   points.push_back(glm::dvec3(std::nan(""), 0.0, 0.0));
   points.push_back(glm::dvec3(0.0, 0.0, std::numeric_limits<double>::infinity()));
@@ -99,9 +104,10 @@ TEST(WorldField, PointBatchIsTheOnePointRule) {
   std::vector<glm::dvec3> reversed(points.rbegin(), points.rend());
   field.IsStoneAtLattice(reversed.data(), reversed.size(), batch.data(), &scratch);
   EXPECT_EQ(std::vector<uint8_t>(batch.rbegin(), batch.rend()), expected);
-  const size_t stone = static_cast<size_t>(std::count(expected.begin(), expected.end(), 1));
-  EXPECT_GT(stone, points.size() / 10);
-  EXPECT_LT(stone, points.size() - points.size() / 10);
+  // Near the chambers (the first 60000) both materials are common.
+  const size_t stone = static_cast<size_t>(std::count(expected.begin(), expected.begin() + 60000, 1));
+  EXPECT_GT(stone, 6000u);
+  EXPECT_LT(stone, 54000u);
 }
 
 TEST(WorldField, RockAndChamberCoresCostNoNoise) {
