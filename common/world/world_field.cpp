@@ -272,7 +272,8 @@ void WorldField::IsStoneAtLattice(const glm::dvec3* lattice, size_t n, uint8_t* 
   // Pass 1: each point's voxel and cell entry (filled on a miss); points outside the
   // voxel range are stone at once.
   s->slot.resize(n);
-  s->group_size.fill(0);
+  // group_size is all zeros between calls: only the slots used are reset at the end.
+  s->used_slots.clear();
   s->voxel.resize(n);
   for (size_t i = 0; i < n; ++i) {
     glm::ivec3 voxel;
@@ -288,7 +289,7 @@ void WorldField::IsStoneAtLattice(const glm::dvec3* lattice, size_t n, uint8_t* 
     const size_t slot = PointSlot(cell);
     PointScratch::Entry& e = s->entries[slot];
     s->slot[i] = static_cast<uint16_t>(slot);
-    ++s->group_size[slot];
+    if (s->group_size[slot]++ == 0) s->used_slots.push_back(static_cast<uint16_t>(slot));
     if (e.valid && e.cell == cell) continue;
     if (s->group_size[slot] > 1) {
       // Another cell of the same slot in this batch: its points keep the entry they
@@ -303,18 +304,19 @@ void WorldField::IsStoneAtLattice(const glm::dvec3* lattice, size_t n, uint8_t* 
   // cell is evaluated over all of the cell's points in one loop, its shape type resolved
   // once (std::visit outside the loop), as EvaluateVoxels does for a 2^3 block.
   s->order.clear();
-  s->group_begin[0] = 0;
-  for (size_t k = 0; k < PointScratch::kEntries; ++k)
-    s->group_begin[k + 1] = s->group_begin[k] + s->group_size[k];
-  s->order.resize(s->group_begin[PointScratch::kEntries]);
-  std::copy(s->group_begin.begin(), s->group_begin.end() - 1, s->group_fill.begin());
+  uint32_t grouped = 0;
+  for (uint16_t k : s->used_slots) {
+    s->group_begin[k] = s->group_fill[k] = grouped;
+    grouped += s->group_size[k];
+  }
+  s->order.resize(grouped);
   for (size_t i = 0; i < n; ++i)
     if (s->slot[i] < PointScratch::kEntries) s->order[s->group_fill[s->slot[i]]++] = static_cast<uint32_t>(i);
   s->gt.resize(n);
   for (size_t i = 0; i < n; ++i) s->gt[i] = 1.0;
-  for (size_t k = 0; k < PointScratch::kEntries; ++k) {
-    if (s->group_size[k] == 0) continue;
+  for (uint16_t k : s->used_slots) {
     EvaluateGroup(s->entries[k], lattice, s->order.data() + s->group_begin[k], s->group_size[k], s);
+    s->group_size[k] = 0;
   }
   for (size_t i = 0; i < n; ++i) {
     if (s->slot[i] != PointScratch::kEntries + 1) continue;

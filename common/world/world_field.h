@@ -155,8 +155,8 @@ class WorldField {
     std::vector<uint16_t> slot;
     std::vector<double> gt;
     std::vector<uint32_t> point_formations_begin, point_formations_end, order;
-    std::array<uint32_t, kEntries> group_size, group_fill;
-    std::array<uint32_t, kEntries + 1> group_begin;
+    std::array<uint32_t, kEntries> group_size{}, group_begin{}, group_fill{};
+    std::vector<uint16_t> used_slots;  // the entries of this call's groups
     std::vector<glm::dvec3> gp;
     std::vector<Aabb> gbox;
     Entry spare;  // a collided point's entry
