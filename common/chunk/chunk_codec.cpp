@@ -62,10 +62,11 @@ uint32_t Octahedral(double x, double y, double z) {
 // in chunk_codec.h specifies it operation by operation: the encoder and every decoder
 // must get the same bits, so nothing here may be reordered (and the build has no FMA
 // contraction).
-std::vector<uint32_t> PredictNormals(const std::vector<double>& p, const uint32_t* indices,
-                                     size_t triangles) {
+void PredictNormals(const std::vector<double>& p, const uint32_t* indices, size_t triangles,
+                    std::vector<double>* sum_buffer, std::vector<uint32_t>* out) {
   const size_t v = p.size() / 3;
-  std::vector<double> sum(3 * v, 0.0);
+  std::vector<double>& sum = *sum_buffer;
+  sum.assign(3 * v, 0.0);
   for (size_t k = 0; k < triangles; ++k) {
     const uint32_t* t = indices + 3 * k;
     const double* a = &p[3 * size_t{t[0]}];
@@ -85,9 +86,8 @@ std::vector<uint32_t> PredictNormals(const std::vector<double>& p, const uint32_
       s[2] += ez;
     }
   }
-  std::vector<uint32_t> out(v);
-  for (size_t i = 0; i < v; ++i) out[i] = Octahedral(sum[3 * i], sum[3 * i + 1], sum[3 * i + 2]);
-  return out;
+  out->resize(v);
+  for (size_t i = 0; i < v; ++i) (*out)[i] = Octahedral(sum[3 * i], sum[3 * i + 1], sum[3 * i + 2]);
 }
 
 // Normal residuals: per 16-bit half, the difference actual - predicted (mod 2^16) as a
@@ -138,10 +138,13 @@ struct CanonicalLayout {
         end(indices + 12 * t) {}
 };
 
-std::vector<double> PositionsOf(const char* canonical, size_t v) {
-  std::vector<int32_t> q(3 * v);
-  if (v > 0) std::memcpy(q.data(), canonical + kCanonicalHeader, 12 * v);
-  return std::vector<double>(q.begin(), q.end());
+void PositionsOf(const char* canonical, size_t v, std::vector<double>* out) {
+  out->resize(3 * v);
+  for (size_t i = 0; i < 3 * v; ++i) {
+    int32_t q;
+    std::memcpy(&q, canonical + kCanonicalHeader + 4 * i, 4);
+    (*out)[i] = static_cast<double>(q);
+  }
 }
 
 // Rotates the triangle at `t` so that its smallest index comes first (winding kept).
@@ -179,6 +182,22 @@ ZstdContexts& Zstd() {
   return contexts;
 }
 
+// The working arrays of one encode or decode, kept per thread: a client decodes
+// thousands of chunks, and fresh zero-filled arrays per chunk (and the page faults of
+// their first touch) were over a third of its time (perf, cave-client load). Encode and
+// decode never run inside each other, so one set serves both. Contents are meaningless
+// between calls.
+struct CodecBuffers {
+  std::vector<int32_t> q;
+  std::vector<unsigned char> records, streams;
+  std::vector<uint32_t> indices, predicted;
+  std::vector<double> positions, sum;
+};
+CodecBuffers& Buffers() {
+  thread_local CodecBuffers buffers;
+  return buffers;
+}
+
 std::string EncodeMeshopt(std::string_view canonical) {
   assert(canonical.size() >= kCanonicalHeader &&
          std::memcmp(canonical.data(), kCanonicalMagic, 4) == 0);
@@ -186,7 +205,9 @@ std::string EncodeMeshopt(std::string_view canonical) {
   const uint32_t v = LoadU32(in + 24), t = LoadU32(in + 28);
   const CanonicalLayout at(v, t);
   assert(at.end == canonical.size());
-  std::vector<int32_t> q(3 * size_t{v});
+  CodecBuffers& b = Buffers();
+  std::vector<int32_t>& q = b.q;
+  q.resize(3 * size_t{v});
   if (v > 0) std::memcpy(q.data(), in + at.positions, 12 * size_t{v});
   int32_t lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
   for (size_t i = 0; i < v; ++i) {
@@ -200,7 +221,8 @@ std::string EncodeMeshopt(std::string_view canonical) {
   const uint32_t stride = range <= 0xffff ? kNarrowStride : kWideStride;
   const size_t lane = Lane(stride);
 
-  std::vector<unsigned char> records(size_t{v} * stride, 0);
+  std::vector<unsigned char>& records = b.records;
+  records.assign(size_t{v} * stride, 0);  // the wide stride's padding stays zero
   for (size_t i = 0; i < v; ++i) {
     unsigned char* r = records.data() + i * stride;
     for (int a = 0; a < 3; ++a) {
@@ -215,11 +237,15 @@ std::string EncodeMeshopt(std::string_view canonical) {
     r[3 * lane] = static_cast<unsigned char>(in[at.copies + i]);
     r[3 * lane + 1] = static_cast<unsigned char>(in[at.border + i]);
   }
-  std::vector<uint32_t> indices(size_t{t} * 3);
+  std::vector<uint32_t>& indices = b.indices;
+  indices.resize(size_t{t} * 3);
   if (t > 0) std::memcpy(indices.data(), in + at.indices, 12 * size_t{t});
-  const std::vector<uint32_t> predicted = PredictNormals(PositionsOf(in, v), indices.data(), t);
+  PositionsOf(in, v, &b.positions);
+  PredictNormals(b.positions, indices.data(), t, &b.sum, &b.predicted);
+  const std::vector<uint32_t>& predicted = b.predicted;
 
-  std::vector<unsigned char> streams;
+  std::vector<unsigned char>& streams = b.streams;
+  streams.clear();
   size_t vertex_bytes = 0, index_bytes = 0;
   if (v > 0 || t > 0) {
     SetIndexCodecVersion();
@@ -301,7 +327,9 @@ Expected<std::string> DecodeMeshopt(std::string_view payload, uint64_t max_trian
     return fail("the zstd frame is truncated or followed by other bytes");
   if (ZSTD_getFrameContentSize(frame.data(), frame.size()) != content)
     return fail("the zstd frame's size does not match the meshopt streams");
-  std::vector<unsigned char> streams(content);
+  CodecBuffers& b = Buffers();
+  std::vector<unsigned char>& streams = b.streams;
+  streams.resize(content);
   const size_t got =
       ZSTD_decompressDCtx(Zstd().d, streams.data(), streams.size(), frame.data(), frame.size());
   if (ZSTD_isError(got) || got != streams.size()) return fail("the zstd frame does not decode");
@@ -311,7 +339,8 @@ Expected<std::string> DecodeMeshopt(std::string_view payload, uint64_t max_trian
   char* o = out.data();
   std::memcpy(o, kCanonicalMagic, 4);
   std::memcpy(o + 4, in + 4, 28);
-  std::vector<uint32_t> indices(3 * size_t{t});
+  std::vector<uint32_t>& indices = b.indices;
+  indices.resize(3 * size_t{t});
   if (t > 0) {
     if (meshopt_decodeIndexBuffer(indices.data(), indices.size(), 4,
                                   streams.data() + vertex_bytes + normal_bytes, index_bytes) != 0)
@@ -324,10 +353,12 @@ Expected<std::string> DecodeMeshopt(std::string_view payload, uint64_t max_trian
     std::memcpy(o + at.indices, indices.data(), 12 * size_t{t});
   }
   if (v > 0) {
-    std::vector<unsigned char> records(size_t{v} * stride);
+    std::vector<unsigned char>& records = b.records;
+    records.resize(size_t{v} * stride);
     if (meshopt_decodeVertexBuffer(records.data(), v, stride, streams.data(), vertex_bytes) != 0)
       return fail("the meshopt vertex stream does not decode");
-    std::vector<double> positions(3 * size_t{v});
+    std::vector<double>& positions = b.positions;
+    positions.resize(3 * size_t{v});
     for (size_t i = 0; i < v; ++i) {
       const unsigned char* r = records.data() + i * stride;
       for (int a = 0; a < 3; ++a) {
@@ -340,7 +371,8 @@ Expected<std::string> DecodeMeshopt(std::string_view payload, uint64_t max_trian
       o[at.border + i] = static_cast<char>(r[3 * lane + 1]);
       if (lane == 4 && (r[14] != 0 || r[15] != 0)) return fail("non-zero meshopt padding");
     }
-    const std::vector<uint32_t> predicted = PredictNormals(positions, indices.data(), t);
+    PredictNormals(positions, indices.data(), t, &b.sum, &b.predicted);
+    const std::vector<uint32_t>& predicted = b.predicted;
     for (size_t i = 0; i < v; ++i) {
       uint32_t r;
       std::memcpy(&r, streams.data() + vertex_bytes + 4 * i, 4);
