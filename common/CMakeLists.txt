@@ -40,7 +40,8 @@ cave_common_library(noise
   noise/prng.cpp
   noise/simplex_noise.cpp)
 
-# The SIMD noise kernel (noise_batch.cpp, dynamic dispatch) is the one user of Highway.
+# The SIMD noise kernel (noise_batch.cpp, dynamic dispatch) uses Highway, as does the
+# bias comparison (distribution/bias_batch.cpp) below.
 target_link_libraries(cave_noise PRIVATE hwy::hwy)
 if(CAVE_NOISE_STATIC_ONLY)
   target_compile_definitions(cave_noise PRIVATE HWY_COMPILE_ONLY_STATIC=1)
@@ -58,7 +59,12 @@ cave_common_library(octree
 
 cave_common_library(distribution
   distribution/bias.cpp
+  distribution/bias_batch.cpp
   distribution/shape.cpp)
+target_link_libraries(cave_distribution PRIVATE hwy::hwy)
+if(CAVE_NOISE_STATIC_ONLY)
+  target_compile_definitions(cave_distribution PRIVATE HWY_COMPILE_ONLY_STATIC=1)
+endif()
 
 cave_common_library(speleothem
   speleothem/speleothem_field.cpp

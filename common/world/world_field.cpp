@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/distribution/bias.h"
+#include "common/distribution/bias_batch.h"
 #include "common/distribution/shape_distance.h"
 #include "common/speleothem/speleothem_field.h"
 
@@ -87,6 +88,7 @@ struct WorldField::BrickWork {
   std::vector<glm::ivec3> voxel;
   std::vector<uint32_t> list_begin, list_end;
   std::vector<uint32_t> pending_lists;
+  std::vector<uint8_t> above;  // per voxel left: BiasWith(t) > noise
   std::vector<uint32_t> near;  // the brick's primitives (World::PrimitivesNear)
 
   // Empties every list, keeping the storage (a thread reuses one work from brick to
@@ -356,9 +358,11 @@ void WorldField::IsStoneAtLattice(const glm::dvec3* lattice, size_t n, uint8_t* 
   const size_t m = s->t.size();
   s->noise.resize(m);
   noise_batch_.Sample(s->px.data(), s->py.data(), s->pz.data(), m, s->noise.data());
+  s->above.resize(m);
+  BiasAboveBatch(s->t.data(), s->noise.data(), m, bias_exponent_, s->above.data());
   for (size_t k = 0; k < m; ++k) {
     const uint32_t i = s->index[k];
-    stone[i] = BiasWith(s->t[k], bias_exponent_) > s->noise[k] ||
+    stone[i] = s->above[k] != 0 ||
                formation_holds(s->formations.data() + s->formations_begin[k],
                                s->formations_end[k] - s->formations_begin[k], lattice[i]);
   }
@@ -493,8 +497,11 @@ void WorldField::ResolvePending(BrickWork* work) const {
   // noise_.Sample point by point (noise_batch.h), so the chunk bytes do not change.
   work->noise.resize(n);
   noise_batch_.Sample(work->px.data(), work->py.data(), work->pz.data(), n, work->noise.data());
+  // BiasWith(t, e) > noise for all of them, with SIMD, the same decisions (bias_batch.h).
+  work->above.resize(n);
+  BiasAboveBatch(work->t.data(), work->noise.data(), n, bias_exponent_, work->above.data());
   for (size_t i = 0; i < n; ++i) {
-    bool stone = BiasWith(work->t[i], bias_exponent_) > work->noise[i];
+    bool stone = work->above[i] != 0;
     // Fig. 5.4: air by the original rule may still belong to a formation. Fields work
     // in voxel-lattice units.
     const glm::dvec3 lattice = glm::dvec3(work->voxel[i]) + 0.5;

@@ -144,6 +144,7 @@ class WorldField {
     // Points whose t is in (0, 1), awaiting the noise: metres, t, index, and their
     // entries' formations (a range of `formations`).
     std::vector<double> px, py, pz, t, noise;
+    std::vector<uint8_t> above;  // BiasWith(t) > noise
     std::vector<uint32_t> index, formations_begin, formations_end;
     std::vector<const SpeleothemField*> formations;
     std::vector<uint32_t> near;  // PrimitivesNear's answer on a miss
