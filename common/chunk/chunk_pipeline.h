@@ -113,7 +113,7 @@ class ChunkPipeline {
   };
   ProjectGroup project_group_[2];
   ProjectionScratch projection_scratch_[2];
-  std::vector<uint8_t> project_;           // per vertex: needed by the chunk's output
+  std::vector<uint8_t> project_;  // per vertex: needed by the chunk's output
   std::vector<uint32_t> remap_, used_;
   GeneratedChunk result_;
 };

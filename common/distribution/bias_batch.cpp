@@ -56,8 +56,8 @@ void BiasAboveKernel(const double* t, const double* noise, size_t n, double expo
     hn::StoreMaskBits(d, certain, certain_bits);
     for (size_t k = 0; k < lanes; ++k) {
       const bool sure = (certain_bits[k / 8] >> (k % 8)) & 1;
-      above[i + k] = sure ? (above_bits[k / 8] >> (k % 8)) & 1
-                          : BiasWith(t[i + k], exponent) > noise[i + k];
+      above[i + k] =
+          sure ? (above_bits[k / 8] >> (k % 8)) & 1 : BiasWith(t[i + k], exponent) > noise[i + k];
     }
   }
   for (; i < n; ++i) above[i] = BiasWith(t[i], exponent) > noise[i];  // the tail: few lanes

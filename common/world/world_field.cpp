@@ -313,7 +313,8 @@ void WorldField::IsStoneAtLattice(const glm::dvec3* lattice, size_t n, uint8_t* 
   }
   s->order.resize(grouped);
   for (size_t i = 0; i < n; ++i)
-    if (s->slot[i] < PointScratch::kEntries) s->order[s->group_fill[s->slot[i]]++] = static_cast<uint32_t>(i);
+    if (s->slot[i] < PointScratch::kEntries)
+      s->order[s->group_fill[s->slot[i]]++] = static_cast<uint32_t>(i);
   s->gt.resize(n);
   for (size_t i = 0; i < n; ++i) s->gt[i] = 1.0;
   for (uint16_t k : s->used_slots) {

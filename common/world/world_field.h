@@ -101,9 +101,9 @@ class WorldField {
   // (Bias's bits), and the candidate primitives of a voxel from a small cache in
   // *scratch, so points that share a voxel look them up once. `scratch` belongs to the
   // caller (one per thread, reused from call to call, about 10 KiB plus the lists); it
-  // remembers which field filled it and forgets its entries when another field uses it. A scratch must be Clear()ed
-  // before it is used with a field created where a destroyed one was (the same address).
-  // Thread-safe (the field); the arrays must not overlap.
+  // remembers which field filled it and forgets its entries when another field uses it. A scratch
+  // must be Clear()ed before it is used with a field created where a destroyed one was (the same
+  // address). Thread-safe (the field); the arrays must not overlap.
   class PointScratch {
    public:
     void Clear();
@@ -122,8 +122,8 @@ class WorldField {
     // candidate's formations are asked, whatever its distance.
     struct Candidate {
       const WorldPrimitive* prim;
-      Aabb box;       // its bounds, as the primitive index holds them
-      double bound;   // <= Remap(distance) anywhere in the cell
+      Aabb box;      // its bounds, as the primitive index holds them
+      double bound;  // <= Remap(distance) anywhere in the cell
     };
     struct Formations {
       Aabb box;  // the chamber's bounds

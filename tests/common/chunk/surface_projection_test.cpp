@@ -131,7 +131,8 @@ TEST(SurfaceProjection, ProjectOntoSurfaceBracketsACrossing) {
     if (p[i] == q[i]) continue;
     ++moved;
     const double tol = std::ldexp(1.0, -kSurfaceProjectionSteps - 1) * 1.0001;
-    bracketed += field.IsStoneAtLattice(p[i] - tol * n[i]) != field.IsStoneAtLattice(p[i] + tol * n[i]);
+    bracketed +=
+        field.IsStoneAtLattice(p[i] - tol * n[i]) != field.IsStoneAtLattice(p[i] + tol * n[i]);
   }
   EXPECT_GT(moved, q.size() / 2);
   EXPECT_EQ(bracketed, moved);
@@ -163,8 +164,8 @@ TEST(SurfaceProjection, BatchIsTheOnePointBisectionBitForBit) {
     ProjectOntoSurface(f, lq.data(), n.data(), q.size(), kSurfaceProjectionSteps, all.data(),
                        &scratch);
     std::vector<glm::dvec3> rq(lq.rbegin(), lq.rend()), rn(n.rbegin(), n.rend());
-    ProjectOntoSurface(f, rq.data(), rn.data(), q.size(), kSurfaceProjectionSteps,
-                       reversed.data(), &scratch);
+    ProjectOntoSurface(f, rq.data(), rn.data(), q.size(), kSurfaceProjectionSteps, reversed.data(),
+                       &scratch);
     for (size_t i = 0; i < q.size(); ++i)
       ProjectOntoSurface(f, &lq[i], &n[i], 1, kSurfaceProjectionSteps, &single[i], &scratch);
     size_t differences = 0, moved = 0;

@@ -90,7 +90,8 @@ TEST(WorldField, PointBatchIsTheOnePointRule) {
   // Spread wide too: far more 8^3-voxel cells than the scratch has entries, so points of
   // colliding cells meet in one call.
   for (int i = 0; i < 20000; ++i)
-    points.push_back(glm::dvec3(-300.0 + 700.0 * prng.Uniform01(), -300.0 + 700.0 * prng.Uniform01(),
+    points.push_back(glm::dvec3(-300.0 + 700.0 * prng.Uniform01(),
+                                -300.0 + 700.0 * prng.Uniform01(),
                                 -300.0 + 700.0 * prng.Uniform01()));
   points.push_back(glm::dvec3(0.0, -1e300, 0.0));
   points.push_back(glm::dvec3(std::nan(""), 0.0, 0.0));
@@ -105,7 +106,8 @@ TEST(WorldField, PointBatchIsTheOnePointRule) {
   field.IsStoneAtLattice(reversed.data(), reversed.size(), batch.data(), &scratch);
   EXPECT_EQ(std::vector<uint8_t>(batch.rbegin(), batch.rend()), expected);
   // Near the chambers (the first 60000) both materials are common.
-  const size_t stone = static_cast<size_t>(std::count(expected.begin(), expected.begin() + 60000, 1));
+  const size_t stone =
+      static_cast<size_t>(std::count(expected.begin(), expected.begin() + 60000, 1));
   EXPECT_GT(stone, 6000u);
   EXPECT_LT(stone, 54000u);
 }
