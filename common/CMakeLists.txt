@@ -60,7 +60,8 @@ cave_common_library(octree
 cave_common_library(distribution
   distribution/bias.cpp
   distribution/bias_batch.cpp
-  distribution/shape.cpp)
+  distribution/shape.cpp
+  distribution/shape_distance_batch.cpp)
 target_link_libraries(cave_distribution PRIVATE hwy::hwy)
 if(CAVE_NOISE_STATIC_ONLY)
   target_compile_definitions(cave_distribution PRIVATE HWY_COMPILE_ONLY_STATIC=1)

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "common/distribution/bias.h"
 #include "common/distribution/bias_batch.h"
 #include "common/distribution/shape_distance.h"
+#include "common/distribution/shape_distance_batch.h"
 #include "common/speleothem/speleothem_field.h"
 
 namespace cave {
@@ -18,10 +20,6 @@ constexpr double kSlack = 1e-9;
 constexpr int kBrick = RawBrick::kSize;
 // Blocks of kBlock^3 tile a brick; each is decided from bounds or split (8, 4, 2, 1).
 constexpr int kBlock = 8;
-
-double Remap(double t, double core) {
-  return std::max(0.0, t - core) / (1.0 - core);
-}
 
 Aabb VoxelBoxMetres(const glm::ivec3& lo, const glm::ivec3& size, double voxel_size) {
   return {glm::dvec3(lo) * voxel_size, glm::dvec3(lo + size) * voxel_size};
@@ -155,7 +153,7 @@ bool WorldField::EvaluatePoint(const glm::dvec3& lattice, const std::vector<uint
   double t = 1.0;
   for (uint32_t i : candidates) {
     const WorldPrimitive& prim = world_.primitives()[i];
-    t = std::min(t, Remap(NormalisedDistance(prim.shape, p), prim.core));
+    t = std::min(t, RemapDistance(NormalisedDistance(prim.shape, p), prim.core));
   }
   if (t >= 1.0) return true;
   if (stats != nullptr) ++stats->noise_samples;
@@ -207,7 +205,8 @@ void WorldField::FillPointEntry(const glm::ivec3& cell, PointScratch* s,
     ShapeBounds(prim.shape, &box.lo, &box.hi);
     if (const SpeleothemField* f = world_.Speleothems(c)) e->formations.push_back({box, f});
     const double reach = NormalisedDistanceLipschitz(prim.shape) * r;
-    const double bound = Remap(NormalisedDistance(prim.shape, centre) - reach - kSlack, prim.core);
+    const double bound =
+        RemapDistance(NormalisedDistance(prim.shape, centre) - reach - kSlack, prim.core);
     if (bound < 1.0) e->candidates.push_back({&prim, box, bound});
   }
   std::sort(e->candidates.begin(), e->candidates.end(),
@@ -221,26 +220,33 @@ void WorldField::EvaluateGroup(const PointScratch::Entry& e, const glm::dvec3* l
   // EvaluatePoint's t over each point's voxel candidates (min does not depend on the
   // order); a candidate is skipped where its bound is at or above the point's t so far
   // (it cannot lower it) and where its bounds miss the point's voxel cube.
-  s->gp.resize(count);
+  // The group in structure-of-arrays form for LowerToShape: metres, voxel cube, t.
+  std::array<std::vector<double>, 10>& g = s->group;
+  for (std::vector<double>& a : g) a.resize(count);
   s->gbox.resize(count);
   for (size_t k = 0; k < count; ++k) {
     const uint32_t i = points[k];
-    s->gp[k] = lattice[i] * voxel_size_;
-    s->gbox[k] = VoxelBoxMetres(s->voxel[i], glm::ivec3(1), voxel_size_);
+    const glm::dvec3 p = lattice[i] * voxel_size_;
+    const Aabb box = VoxelBoxMetres(s->voxel[i], glm::ivec3(1), voxel_size_);
+    s->gbox[k] = box;
+    g[0][k] = p.x;
+    g[1][k] = p.y;
+    g[2][k] = p.z;
+    g[3][k] = box.lo.x;
+    g[4][k] = box.lo.y;
+    g[5][k] = box.lo.z;
+    g[6][k] = box.hi.x;
+    g[7][k] = box.hi.y;
+    g[8][k] = box.hi.z;
+    g[9][k] = 1.0;
+  }
+  const ShapePoints pts{g[0].data(), g[1].data(), g[2].data(), g[3].data(), g[4].data(),
+                        g[5].data(), g[6].data(), g[7].data(), g[8].data()};
+  for (const PointScratch::Candidate& c : e.candidates) {
+    LowerToShape(c.prim->shape, c.prim->core, c.bound, c.box.lo, c.box.hi, pts, count, g[9].data());
   }
   double* t = s->gt.data();
-  for (const PointScratch::Candidate& c : e.candidates) {
-    const double core = c.prim->core;
-    std::visit(
-        [&](const auto& shape) {
-          for (size_t k = 0; k < count; ++k) {
-            const uint32_t i = points[k];
-            if (!(c.bound < t[i]) || !c.box.Intersects(s->gbox[k])) continue;
-            t[i] = std::min(t[i], Remap(ShapeDistance(shape, s->gp[k]), core));
-          }
-        },
-        c.prim->shape);
-  }
+  for (size_t k = 0; k < count; ++k) t[points[k]] = g[9][k];
   for (size_t k = 0; k < count; ++k) {
     const uint32_t i = points[k];
     s->point_formations_begin[i] = static_cast<uint32_t>(s->formations.size());
@@ -374,21 +380,22 @@ void WorldField::EvaluateVoxels(const glm::ivec3& lo, size_t cand_begin, size_t 
   // The 2^3 voxels of the block at lo, as IsStone decides each: t from every candidate
   // of the block (the shape type resolved once per candidate), then the noise later.
   glm::dvec3 p[8];
-  double t[8];
+  double px[8], py[8], pz[8], t[8];
   for (int k = 0; k < 8; ++k) {
     const glm::ivec3 v = lo + glm::ivec3(k & 1, (k >> 1) & 1, (k >> 2) & 1);
     p[k] = (glm::dvec3(v) + 0.5) * voxel_size_;
+    px[k] = p[k].x;
+    py[k] = p[k].y;
+    pz[k] = p[k].z;
     t[k] = 1.0;
   }
+  // Every candidate counts for every voxel of the block: no bound, an unbounded box (the
+  // points' own coordinates stand in for their cubes).
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const ShapePoints pts{px, py, pz, px, py, pz, px, py, pz};
   for (size_t c = cand_begin; c < cand_end; ++c) {
     const WorldPrimitive& prim = *work->candidates[work->lists[c]].prim;
-    const double core = prim.core;
-    std::visit(
-        [&](const auto& shape) {
-          for (int k = 0; k < 8; ++k)
-            t[k] = std::min(t[k], Remap(ShapeDistance(shape, p[k]), core));
-        },
-        prim.shape);
+    LowerToShape(prim.shape, prim.core, -kInf, glm::dvec3(-kInf), glm::dvec3(kInf), pts, 8, t);
   }
   work->stats->voxel_samples += 8;
   bool listed = false;
@@ -455,8 +462,8 @@ void WorldField::ClassifyBlock(const glm::ivec3& lo, int size, size_t cand_begin
     const BrickCandidate& cand = work->candidates[work->lists[c]];
     const double t = NormalisedDistance(cand.prim->shape, centre);
     const double reach = cand.lipschitz * r;
-    t_lo = std::min(t_lo, Remap(t - reach - kSlack, cand.prim->core));
-    t_hi = std::min(t_hi, Remap(t + reach + kSlack, cand.prim->core));
+    t_lo = std::min(t_lo, RemapDistance(t - reach - kSlack, cand.prim->core));
+    t_hi = std::min(t_hi, RemapDistance(t + reach + kSlack, cand.prim->core));
   }
   if (t_lo >= 1.0) return fill(true);  // outside every primitive: rock, no noise
   bool formations = false;

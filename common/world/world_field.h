@@ -157,8 +157,8 @@ class WorldField {
     std::vector<double> gt;
     std::vector<uint32_t> point_formations_begin, point_formations_end, order;
     std::array<uint32_t, kEntries> group_size{}, group_begin{}, group_fill{};
-    std::vector<uint16_t> used_slots;  // the entries of this call's groups
-    std::vector<glm::dvec3> gp;
+    std::vector<uint16_t> used_slots;           // the entries of this call's groups
+    std::array<std::vector<double>, 10> group;  // x, y, z, cube lo, cube hi, t
     std::vector<Aabb> gbox;
     Entry spare;  // a collided point's entry
   };
