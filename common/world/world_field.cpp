@@ -42,12 +42,15 @@ void OrBits(uint64_t* row, int words, int x0, uint32_t bits) {
 
 // The voxel holding lattice point `l` (floor per axis) in *voxel; false for a point
 // outside the int32 voxel range or not finite (the outside of the world: stone).
-bool LatticeVoxel(const glm::dvec3& l, glm::ivec3* voxel) {
-  for (int a = 0; a < 3; ++a) {
-    const double f = std::floor(l[a]);
-    if (!(std::abs(f) < 2147483647.0)) return false;  // also NaN
-    (*voxel)[a] = static_cast<int>(f);
+// The vector is built whole: writing its components one by one through memory and
+// reading it back whole stalled store forwarding (the batch's hottest line, perf).
+inline bool LatticeVoxel(const glm::dvec3& l, glm::ivec3* voxel) {
+  const double fx = std::floor(l.x), fy = std::floor(l.y), fz = std::floor(l.z);
+  constexpr double kLimit = 2147483647.0;
+  if (!(std::abs(fx) < kLimit && std::abs(fy) < kLimit && std::abs(fz) < kLimit)) {
+    return false;  // also NaN
   }
+  *voxel = glm::ivec3(static_cast<int>(fx), static_cast<int>(fy), static_cast<int>(fz));
   return true;
 }
 
