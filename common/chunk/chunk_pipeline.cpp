@@ -219,6 +219,13 @@ void ChunkPipeline::EncodeAndHash() {
       }
     }
     std::sort(used_.begin(), used_.end());
+    // The result leaves with TakeResult, so its arrays start empty each chunk: sized
+    // once rather than grown by doubling.
+    out.positions.reserve(used_.size());
+    out.normals.reserve(used_.size());
+    out.copies.reserve(used_.size());
+    out.border.reserve(used_.size());
+    out.triangles.reserve(mesh_.triangles.size());
     // World fixed point in level-0 voxels: a level-l lattice unit is 2^l of them. The
     // scale is a power of two, so p * scale is the level-0 product exactly (coarse_band.h).
     const int64_t unit = kPositionScale << key_.level;
