@@ -200,7 +200,9 @@ void ChunkPipeline::SmoothAndNormals() {
       smooth_next_[group.vertices[k]] = g == 0 ? group.out[k] : 2.0 * group.out[k];
   }
   mesh_.positions.swap(smooth_next_);
-  ComputeVertexNormals(mesh_, NormalWeighting::kInverseArea, &normals_scratch_, &normals_);
+  // The triangles are those of the first normals: their canonical order is kept.
+  RecomputeVertexNormals(mesh_.positions, NormalWeighting::kInverseArea, normals_scratch_,
+                         &normals_);
 }
 
 void ChunkPipeline::EncodeAndHash() {

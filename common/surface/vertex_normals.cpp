@@ -36,11 +36,16 @@ void ComputeVertexNormals(const Mesh& mesh, NormalWeighting weighting, NormalsSc
   }
   for (size_t v = 0; v < count; ++v)
     std::sort(order.begin() + start[v], order.begin() + start[v + 1]);
+  RecomputeVertexNormals(mesh.positions, weighting, *scratch, out);
+}
+
+void RecomputeVertexNormals(const std::vector<glm::dvec3>& positions, NormalWeighting weighting,
+                            const NormalsScratch& scratch, std::vector<glm::dvec3>* out) {
   std::vector<glm::dvec3>& sum = *out;
-  sum.assign(mesh.positions.size(), glm::dvec3(0.0));
-  for (const Triangle& t : order) {
-    const glm::dvec3& a = mesh.positions[t[0]];
-    const glm::dvec3 cross = glm::cross(mesh.positions[t[1]] - a, mesh.positions[t[2]] - a);
+  sum.assign(positions.size(), glm::dvec3(0.0));
+  for (const Triangle& t : scratch.order) {
+    const glm::dvec3& a = positions[t[0]];
+    const glm::dvec3 cross = glm::cross(positions[t[1]] - a, positions[t[2]] - a);
     const double twice_area = glm::length(cross);
     if (!(twice_area > 0.0)) continue;
     const glm::dvec3 unit = cross / twice_area;

@@ -25,14 +25,24 @@ std::vector<glm::dvec3> ComputeVertexNormals(
     const Mesh& mesh, NormalWeighting weighting = NormalWeighting::kInverseArea);
 
 // Working buffers of ComputeVertexNormals for a caller that computes many (one per
-// thread); contents meaningless between calls.
+// thread); between calls they hold the last mesh's canonical triangle order (`order`)
+// and nothing else of use.
 struct NormalsScratch {
   std::vector<uint32_t> start, fill;
   std::vector<Triangle> order;
 };
 
-// The same normals into *out (its storage reused), with `scratch`'s buffers.
+// The same normals into *out (its storage reused), with `scratch`'s buffers. Leaves the
+// canonical order of mesh.triangles in *scratch for RecomputeVertexNormals.
 void ComputeVertexNormals(const Mesh& mesh, NormalWeighting weighting, NormalsScratch* scratch,
                           std::vector<glm::dvec3>* out);
+
+// The normals of new `positions` (as many as before) of the mesh whose triangles the last
+// ComputeVertexNormals call with `scratch` saw: the same bits as ComputeVertexNormals on
+// that mesh with these positions, without sorting its triangles again (a chunk computes
+// its normals twice over one triangle list, before and after moving its vertices).
+// Precondition: the triangles are unchanged since that call (not checked).
+void RecomputeVertexNormals(const std::vector<glm::dvec3>& positions, NormalWeighting weighting,
+                            const NormalsScratch& scratch, std::vector<glm::dvec3>* out);
 
 }  // namespace cave

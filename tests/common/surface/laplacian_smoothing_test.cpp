@@ -95,6 +95,12 @@ TEST(LaplacianSmoothing, ScratchOverloadsGiveTheSameBits) {
     for (NormalWeighting w : {NormalWeighting::kInverseArea, NormalWeighting::kArea}) {
       ComputeVertexNormals(reused, w, &normals_scratch, &normals);
       EXPECT_TRUE(SameBits(normals, ComputeVertexNormals(fresh, w))) << "trial " << trial;
+      // New positions over the same triangles: the kept order gives the fresh bits.
+      Mesh moved = reused;
+      for (glm::dvec3& p : moved.positions) p += glm::dvec3(0.01 * p.y, -0.02 * p.z, 0.015 * p.x);
+      RecomputeVertexNormals(moved.positions, w, normals_scratch, &normals);
+      EXPECT_TRUE(SameBits(normals, ComputeVertexNormals(moved, w))) << "trial " << trial;
+      EXPECT_FALSE(SameBits(normals, ComputeVertexNormals(fresh, w))) << "trial " << trial;
     }
   }
 }
