@@ -167,7 +167,6 @@ void ChunkPipeline::SmoothAndNormals() {
   }
   const WorldField& field = field_->AtLevel(key_.level);
   const WorldField* coarse = mask_ != 0 ? &field_->AtLevel(key_.level + 1) : nullptr;
-  for (ProjectionScratch& p : projection_scratch_) p.field.Clear();  // Bind may change fields
   const Occupancy occ{&window_, origin_, band()};
   smooth_next_ = mesh_.positions;
   // Group 0: projected at the chunk's level; group 1: in the coarser lattice.

@@ -39,9 +39,9 @@ namespace cave {
 // beside the smoothing's own error (tenths of a voxel); 8 field evaluations per vertex.
 inline constexpr int kSurfaceProjectionSteps = 6;
 
-// Caller-kept buffers of ProjectOntoSurface (one per thread, reused from call to call;
-// the field's point scratch remembers candidate primitives per voxel, see
-// WorldField::PointScratch for when to Clear it).
+// Caller-kept buffers of ProjectOntoSurface (one per thread, reused from call to call,
+// with any field: the field's point scratch keeps candidate primitives per cell for the
+// field that filled it, WorldField::PointScratch).
 struct ProjectionScratch {
   WorldField::PointScratch field;
   std::vector<glm::dvec3> points;

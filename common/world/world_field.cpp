@@ -1,6 +1,7 @@
 #include "common/world/world_field.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 
@@ -63,6 +64,11 @@ size_t PointSlot(const glm::ivec3& v) {
   return h >> 20;
 }
 
+uint64_t NextFieldId() {
+  static std::atomic<uint64_t> next{1};
+  return next.fetch_add(1, std::memory_order_relaxed);
+}
+
 }  // namespace
 
 // A candidate primitive of one brick, with what the block tests need resolved once.
@@ -118,6 +124,7 @@ struct WorldField::BrickWork {
 
 WorldField::WorldField(const World& world, size_t brick_cache_bytes, int level)
     : world_(world),
+      id_(NextFieldId()),
       level_(level),
       brick_cache_bytes_(brick_cache_bytes),
       // The noise's own seed (World::Build resolved an unset one to the world seed);
@@ -183,12 +190,6 @@ bool WorldField::IsStoneAtLattice(const glm::dvec3& lattice) const {
   std::vector<uint32_t> candidates;
   world_.PrimitivesNear(VoxelBoxMetres(voxel, glm::ivec3(1), voxel_size_), &candidates);
   return EvaluatePoint(lattice, candidates, nullptr);
-}
-
-void WorldField::PointScratch::Clear() {
-  owner = nullptr;
-  for (Entry& e : entries) e.valid = false;
-  spare.valid = false;
 }
 
 void WorldField::FillPointEntry(const glm::ivec3& cell, PointScratch* s,
@@ -264,9 +265,10 @@ void WorldField::EvaluateGroup(const PointScratch::Entry& e, const glm::dvec3* l
 void WorldField::IsStoneAtLattice(const glm::dvec3* lattice, size_t n, uint8_t* stone,
                                   PointScratch* s) const {
   static_assert(PointScratch::kEntries == 4096, "PointSlot gives 12 bits");
-  if (s->owner != this) {
-    s->Clear();
-    s->owner = this;
+  if (s->owner != id_) {
+    for (PointScratch::Entry& e : s->entries) e.valid = false;
+    s->spare.valid = false;
+    s->owner = id_;
   }
   for (auto* v : {&s->px, &s->py, &s->pz, &s->t}) v->clear();
   for (auto* v : {&s->index, &s->formations_begin, &s->formations_end}) v->clear();

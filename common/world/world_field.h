@@ -96,18 +96,16 @@ class WorldField {
 
   // IsStoneAtLattice over many points, for a caller that asks about thousands at once
   // (surface_projection.h): stone[i] = IsStoneAtLattice(lattice[i]) bit for bit, for i in
-  // [0, n). The noise of the points it needs is taken in batches through the SIMD kernel
-  // (noise_batch.h, the same bits as FractalNoise::Sample), the bias through BiasWith
-  // (Bias's bits), and the candidate primitives of a voxel from a small cache in
-  // *scratch, so points that share a voxel look them up once. `scratch` belongs to the
-  // caller (one per thread, reused from call to call, about 10 KiB plus the lists); it
-  // remembers which field filled it and forgets its entries when another field uses it. A scratch
-  // must be Clear()ed before it is used with a field created where a destroyed one was (the same
-  // address). Thread-safe (the field); the arrays must not overlap.
+  // [0, n). The noise of the points it needs is taken in one call of the SIMD kernel
+  // (noise_batch.h, the same bits as FractalNoise::Sample), the bias test through
+  // bias_batch.h (BiasWith's decisions) and the shapes' distances through
+  // shape_distance_batch.h (ShapeDistance's bits); the candidate primitives of an 8^3-voxel
+  // cell come from a cache in *scratch, so the points of a cell look them up once.
+  // `scratch` belongs to the caller (one per thread, reused from call to call, about
+  // 300 KiB once grown); it remembers which field filled it (by the field's unique id, not
+  // its address) and forgets its entries when another field uses it. Thread-safe (the
+  // field); the arrays must not overlap.
   class PointScratch {
-   public:
-    void Clear();
-
    private:
     friend class WorldField;
     // The primitives near a cell of 8^3 voxels (World::PrimitivesNear of the cell's
@@ -139,7 +137,7 @@ class WorldField {
     // Direct-mapped on the cell; 4096 entries hold the cells of a chunk's window (5^3 to
     // 7^3 of them, which every round of a projection sweeps) with few collisions.
     static constexpr size_t kEntries = 4096;
-    const WorldField* owner = nullptr;
+    uint64_t owner = 0;  // WorldField::id_ of the field the entries belong to; 0: none
     std::array<Entry, kEntries> entries;
     // Points whose t is in (0, 1), awaiting the noise: metres, t, index, and their
     // entries' formations (a range of `formations`).
@@ -203,6 +201,9 @@ class WorldField {
   RawBrick ClassifyBrickWith(BrickWork* work) const;
 
   const World& world_;
+  // Unique per field ever made in the process (from 1), so a PointScratch can tell a new
+  // field made where an old one was from the old one.
+  const uint64_t id_;
   int level_;
   size_t brick_cache_bytes_;
   FractalNoise noise_;

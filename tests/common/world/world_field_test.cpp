@@ -4,7 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <tuple>
+#include <variant>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -110,6 +112,39 @@ TEST(WorldField, PointBatchIsTheOnePointRule) {
       static_cast<size_t>(std::count(expected.begin(), expected.begin() + 60000, 1));
   EXPECT_GT(stone, 6000u);
   EXPECT_LT(stone, 54000u);
+}
+
+// A scratch filled by one field and then used by another field made at the same address
+// (a std::optional re-emplaced) of a different world answers for the new field: it
+// tells fields apart by identity, not by address.
+TEST(WorldField, PointScratchTellsAFieldAtAReusedAddressApart) {
+  WorldSpec moved = TwoChamberSpec();
+  // The first chamber (a sphere) moved and grown.
+  Sphere& sphere = std::get<Sphere>(moved.primitives.at(0).shape);
+  sphere.center += glm::dvec3(1.75, 0.0, -1.25);
+  sphere.radius += 1.0;
+  const World first = MustBuild(TwoChamberSpec()), second = MustBuild(moved);
+  std::vector<glm::dvec3> points;
+  for (int z = 0; z < 32; ++z)
+    for (int y = 0; y < 24; ++y)
+      for (int x = 0; x < 48; ++x) points.push_back(glm::dvec3(x, y, z) + 0.5);
+  WorldField::PointScratch scratch;
+  std::optional<WorldField> field;
+  field.emplace(first);
+  const void* address = &*field;
+  std::vector<uint8_t> a(points.size()), b(points.size());
+  field->IsStoneAtLattice(points.data(), points.size(), a.data(), &scratch);
+  field.reset();
+  field.emplace(second);
+  ASSERT_EQ(static_cast<const void*>(&*field), address);
+  field->IsStoneAtLattice(points.data(), points.size(), b.data(), &scratch);
+  size_t differences = 0, changed = 0;
+  for (size_t i = 0; i < points.size(); ++i) {
+    differences += b[i] != field->IsStoneAtLattice(points[i]);
+    changed += a[i] != b[i];
+  }
+  EXPECT_EQ(differences, 0u);
+  EXPECT_GT(changed, points.size() / 50);  // the worlds differ where it is asked
 }
 
 TEST(WorldField, RockAndChamberCoresCostNoNoise) {
