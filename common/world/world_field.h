@@ -20,9 +20,9 @@
 // a shared cache, so a process classifies each brick about once however many chunk jobs
 // ask for it. A brick is classified in one pass: its 8^3 blocks are decided or split
 // from bounds, the voxels left are evaluated eight at a time per candidate primitive
-// (the shape type resolved once per 2^3 block, not per voxel), and the noise of all the
-// brick's undecided voxels is sampled in one batch (SampleVoxelNoise: a batch noise
-// kernel plugs in there).
+// (shape_distance_batch.h: SIMD, the shape type resolved once per 2^3 block), and the
+// noise of all the brick's undecided voxels is sampled in one batch (noise_batch.h) and
+// compared with their bias in another (bias_batch.h), all with the scalar rule's bits.
 //
 // Thread safety: logically immutable; any number of threads may classify at once (the
 // brick cache is internally synchronised).
