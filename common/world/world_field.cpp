@@ -85,8 +85,8 @@ struct WorldField::BrickWork {
   std::array<uint32_t, RawBrick::kRows>* rows = nullptr;
   ClassifyStats* stats = nullptr;
   std::vector<BrickCandidate> candidates;
-  // Nested candidate lists (indices into `candidates`): each block appends its own
-  // after its parent's and drops it when done.
+  // Candidate lists (indices into `candidates`): the brick's, then each block's own,
+  // appended as its level is classified (a brick's blocks hold a few thousand entries).
   std::vector<uint32_t> lists;
   // Voxels left for the noise (structure of arrays, for a batch noise call): centre in
   // metres, t, brick-local voxel, and the 2^3 block's candidate list for the speleothem
@@ -97,6 +97,22 @@ struct WorldField::BrickWork {
   std::vector<uint32_t> pending_lists;
   std::vector<uint8_t> above;  // per voxel left: BiasWith(t) > noise
   std::vector<uint32_t> near;  // the brick's primitives (World::PrimitivesNear)
+  // ClassifyBlocks: the blocks of a level and of the next, each with the range of
+  // `lists` to filter its candidates from; the blocks waiting for their centre's noise
+  // (with their own candidates, t bounds and formations flag) and those centres.
+  struct Block {
+    glm::ivec3 lo;
+    uint32_t begin, end;
+  };
+  struct Waiting {
+    glm::ivec3 lo;
+    uint32_t begin, end;
+    double t_lo, t_hi;
+    bool formations;
+  };
+  std::vector<Block> blocks, next_blocks;
+  std::vector<Waiting> waiting;
+  std::vector<double> cx, cy, cz, cnoise;
 
   // Empties every list, keeping the storage (a thread reuses one work from brick to
   // brick: growing a dozen vectors afresh per brick was a visible share of Classify).
@@ -441,66 +457,117 @@ void WorldField::EvaluateVoxels(const glm::ivec3& lo, size_t cand_begin, size_t 
   }
 }
 
-void WorldField::ClassifyBlock(const glm::ivec3& lo, int size, size_t cand_begin, size_t cand_end,
-                               BrickWork* work) const {
+void WorldField::ClassifyBlocks(BrickWork* work) const {
+  // The brick's 8^3 blocks, then the 4^3 and 2^3 blocks of those the bounds leave
+  // undecided, level by level (thesis 3.1's rule decided for whole blocks from bounds,
+  // DESIGN.md Classify). Each block is decided as the recursive version decided it, with
+  // the same expressions; level by level lets the noise samples at the centres of a
+  // level's blocks be taken in one call of the SIMD kernel (noise_batch.h: the bits of
+  // noise_.Sample), where the recursion took them one at a time. Only the order in which
+  // blocks set their bits changes, and bits are ORed.
   ClassifyStats* stats = work->stats;
-  // Only the primitives whose bounds meet this block can bring t below 1 in it.
-  const Aabb box = VoxelBoxMetres(lo, glm::ivec3(size), voxel_size_);
-  const size_t near_begin = work->lists.size();
-  for (size_t c = cand_begin; c < cand_end; ++c) {
-    const uint32_t k = work->lists[c];
-    if (box.Intersects(work->candidates[k].box)) work->lists.push_back(k);
-  }
-  const size_t near_end = work->lists.size();
-  const auto done = [&] { work->lists.resize(near_begin); };
-  auto fill = [&](bool stone) {
-    ++stats->blocks_decided;
-    if (stone) work->Fill(lo, size);
-    done();
-  };
-  if (near_begin == near_end) return fill(true);
-  // Bounds of t over the block's voxel centres: within r of the block's centre.
-  const glm::dvec3 centre = (glm::dvec3(lo) + 0.5 * size) * voxel_size_;
-  const double r = 0.5 * (size - 1) * voxel_size_ * std::sqrt(3.0) * (1.0 + kSlack);
-  double t_lo = 1.0, t_hi = 1.0;
-  for (size_t c = near_begin; c < near_end; ++c) {
-    const BrickCandidate& cand = work->candidates[work->lists[c]];
-    const double t = NormalisedDistance(cand.prim->shape, centre);
-    const double reach = cand.lipschitz * r;
-    t_lo = std::min(t_lo, RemapDistance(t - reach - kSlack, cand.prim->core));
-    t_hi = std::min(t_hi, RemapDistance(t + reach + kSlack, cand.prim->core));
-  }
-  if (t_lo >= 1.0) return fill(true);  // outside every primitive: rock, no noise
-  bool formations = false;
-  for (size_t c = near_begin; c < near_end; ++c) {
-    const SpeleothemField* f = world_.Speleothems(work->candidates[work->lists[c]].index);
-    formations =
-        formations ||
-        (f != nullptr && f->AnyFormation(glm::ivec2(lo.x, lo.z) * (1 << level_),
-                                         glm::ivec2(lo.x + size, lo.z + size) * (1 << level_)));
-  }
-  if (t_hi <= 0.0 && !formations) return fill(false);  // a chamber's core: air, no noise
-  // In a core with formations (t_hi <= 0) no noise can decide the block: Bias(0) = 0
-  // is never above the noise, and air needs no formations. Split it without a sample.
-  if (t_hi > 0.0) {
-    // One noise sample at the centre bounds the noise over the block.
-    ++stats->noise_samples;
-    const double n = noise_.Sample(centre);
-    const double spread = noise_.Lipschitz() * r + kSlack;
-    if (BiasWith(std::max(t_lo, 0.0), bias_exponent_) - kSlack > n + spread) return fill(true);
-    if (!formations && BiasWith(std::min(t_hi, 1.0), bias_exponent_) + kSlack < n - spread)
-      return fill(false);
-  }
-  const int half = size / 2;
-  if (half == 1) {
-    EvaluateVoxels(lo, near_begin, near_end, work);
-  } else {
+  std::vector<BrickWork::Block>& blocks = work->blocks;
+  std::vector<BrickWork::Block>& next = work->next_blocks;
+  std::vector<BrickWork::Waiting>& waiting = work->waiting;
+  blocks.clear();
+  const uint32_t all = static_cast<uint32_t>(work->lists.size());
+  for (int z = 0; z < kBrick; z += kBlock)
+    for (int y = 0; y < kBrick; y += kBlock)
+      for (int x = 0; x < kBrick; x += kBlock)
+        blocks.push_back({work->lo + glm::ivec3(x, y, z), 0, all});
+  const auto split = [&](const glm::ivec3& lo, int size, uint32_t begin, uint32_t end) {
+    const int half = size / 2;
+    if (half == 1) {
+      EvaluateVoxels(lo, begin, end, work);
+      return;
+    }
     for (int c = 0; c < 8; ++c) {
       const glm::ivec3 o(c & 1, (c >> 1) & 1, (c >> 2) & 1);
-      ClassifyBlock(lo + o * half, half, near_begin, near_end, work);
+      next.push_back({lo + o * half, begin, end});
     }
+  };
+  const auto fill = [&](const glm::ivec3& lo, int size, bool stone) {
+    ++stats->blocks_decided;
+    if (stone) work->Fill(lo, size);
+  };
+  for (int size = kBlock; size >= 2; size /= 2) {
+    next.clear();
+    waiting.clear();
+    for (auto* v : {&work->cx, &work->cy, &work->cz}) v->clear();
+    const double r = 0.5 * (size - 1) * voxel_size_ * std::sqrt(3.0) * (1.0 + kSlack);
+    for (const BrickWork::Block& block : blocks) {
+      const glm::ivec3 lo = block.lo;
+      // Only the primitives whose bounds meet this block can bring t below 1 in it.
+      const Aabb box = VoxelBoxMetres(lo, glm::ivec3(size), voxel_size_);
+      const uint32_t begin = static_cast<uint32_t>(work->lists.size());
+      for (uint32_t c = block.begin; c < block.end; ++c) {
+        const uint32_t k = work->lists[c];
+        if (box.Intersects(work->candidates[k].box)) work->lists.push_back(k);
+      }
+      const uint32_t end = static_cast<uint32_t>(work->lists.size());
+      if (begin == end) {
+        fill(lo, size, true);
+        continue;
+      }
+      // Bounds of t over the block's voxel centres: within r of the block's centre.
+      const glm::dvec3 centre = (glm::dvec3(lo) + 0.5 * size) * voxel_size_;
+      double t_lo = 1.0, t_hi = 1.0;
+      for (uint32_t c = begin; c < end; ++c) {
+        const BrickCandidate& cand = work->candidates[work->lists[c]];
+        const double t = NormalisedDistance(cand.prim->shape, centre);
+        const double reach = cand.lipschitz * r;
+        t_lo = std::min(t_lo, RemapDistance(t - reach - kSlack, cand.prim->core));
+        t_hi = std::min(t_hi, RemapDistance(t + reach + kSlack, cand.prim->core));
+      }
+      if (t_lo >= 1.0) {  // outside every primitive: rock, no noise
+        fill(lo, size, true);
+        continue;
+      }
+      bool formations = false;
+      for (uint32_t c = begin; c < end; ++c) {
+        const SpeleothemField* f = world_.Speleothems(work->candidates[work->lists[c]].index);
+        formations =
+            formations ||
+            (f != nullptr && f->AnyFormation(glm::ivec2(lo.x, lo.z) * (1 << level_),
+                                             glm::ivec2(lo.x + size, lo.z + size) * (1 << level_)));
+      }
+      if (t_hi <= 0.0 && !formations) {  // a chamber's core: air, no noise
+        fill(lo, size, false);
+        continue;
+      }
+      // In a core with formations (t_hi <= 0) no noise can decide the block: Bias(0) = 0
+      // is never above the noise, and air needs no formations. Split it without a sample.
+      if (!(t_hi > 0.0)) {
+        split(lo, size, begin, end);
+        continue;
+      }
+      // One noise sample at the centre bounds the noise over the block: taken below,
+      // with the level's other centres.
+      waiting.push_back({lo, begin, end, t_lo, t_hi, formations});
+      work->cx.push_back(centre.x);
+      work->cy.push_back(centre.y);
+      work->cz.push_back(centre.z);
+    }
+    const size_t m = waiting.size();
+    stats->noise_samples += m;
+    work->cnoise.resize(m);
+    noise_batch_.Sample(work->cx.data(), work->cy.data(), work->cz.data(), m, work->cnoise.data());
+    const double spread = noise_.Lipschitz() * r + kSlack;
+    for (size_t i = 0; i < m; ++i) {
+      const BrickWork::Waiting& w = waiting[i];
+      const double n = work->cnoise[i];
+      if (BiasWith(std::max(w.t_lo, 0.0), bias_exponent_) - kSlack > n + spread) {
+        fill(w.lo, size, true);
+      } else if (!w.formations &&
+                 BiasWith(std::min(w.t_hi, 1.0), bias_exponent_) + kSlack < n - spread) {
+        fill(w.lo, size, false);
+      } else {
+        split(w.lo, size, w.begin, w.end);
+      }
+    }
+    blocks.swap(next);
   }
-  done();
+  assert(blocks.empty());  // 2^3 blocks went to EvaluateVoxels
 }
 
 void WorldField::ResolvePending(BrickWork* work) const {
@@ -561,12 +628,7 @@ RawBrick WorldField::ClassifyBrickWith(BrickWork* work_ptr) const {
   brick.rows = std::make_unique<std::array<uint32_t, RawBrick::kRows>>();
   brick.rows->fill(0);
   work.rows = brick.rows.get();
-  const size_t n = work.lists.size();
-  for (int z = 0; z < kBrick; z += kBlock)
-    for (int y = 0; y < kBrick; y += kBlock)
-      for (int x = 0; x < kBrick; x += kBlock) {
-        ClassifyBlock(work.lo + glm::ivec3(x, y, z), kBlock, 0, n, &work);
-      }
+  ClassifyBlocks(&work);
   ResolvePending(&work);
   brick.Compact();
   return brick;

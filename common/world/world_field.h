@@ -114,7 +114,7 @@ class WorldField {
     // looks up. t is their minimum, which does not depend on the order, and a primitive
     // can only lower it where its remapped distance is below the current minimum: each
     // keeps a lower bound of that distance over the whole cell (Lipschitz, as
-    // ClassifyBlock bounds a block), the list is sorted by it, and a point stops at the
+    // ClassifyBlocks bounds a block), the list is sorted by it, and a point stops at the
     // first bound at or above its t. Primitives whose bound is 1 or more are left out
     // (they never lower t in the cell); formations are listed apart, since every voxel
     // candidate's formations are asked, whatever its distance.
@@ -192,8 +192,7 @@ class WorldField {
   void FillPointEntry(const glm::ivec3& cell, PointScratch* s, PointScratch::Entry* e) const;
   void EvaluateGroup(const PointScratch::Entry& e, const glm::dvec3* lattice,
                      const uint32_t* points, size_t count, PointScratch* s) const;
-  void ClassifyBlock(const glm::ivec3& lo, int size, size_t cand_begin, size_t cand_end,
-                     BrickWork* work) const;
+  void ClassifyBlocks(BrickWork* work) const;
   void EvaluateVoxels(const glm::ivec3& lo, size_t cand_begin, size_t cand_end,
                       BrickWork* work) const;
   void ResolvePending(BrickWork* work) const;
