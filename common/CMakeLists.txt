@@ -87,6 +87,7 @@ cave_common_library(world
   world/primitive_index.cpp
   world/world.cpp
   world/world_field.cpp
+  world/world_field_points.cpp
   world/world_spec.cpp)
 
 cave_common_library(chunk

@@ -24,6 +24,9 @@
 // noise of all the brick's undecided voxels is sampled in one batch (noise_batch.h) and
 // compared with their bias in another (bias_batch.h), all with the scalar rule's bits.
 //
+// The implementation is in two files: world_field.cpp (voxels, bricks, levels) and
+// world_field_points.cpp (the point rule, one point and batches).
+//
 // Thread safety: logically immutable; any number of threads may classify at once (the
 // brick cache is internally synchronised).
 #pragma once
