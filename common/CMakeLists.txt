@@ -2,7 +2,7 @@
 # cave_<folder>, linked to the libraries of exactly the folders that cmake/layers.cmake
 # lets it include; external libraries only where a folder uses them: GLM and the
 # standard library throughout, xxHash, meshoptimizer and zstd (the wire encodings) only
-# in chunk/, Highway (the SIMD noise kernel) only in noise/; never Asio, protobuf or
+# in chunk/, Highway (the SIMD kernels) only in noise/ and distribution/; never Asio, protobuf or
 # libpng (pictures are drawn by the client, client/render). cave_common is every folder at
 # once, for the layers above.
 
@@ -26,6 +26,15 @@ function(cave_common_library folder)
   set_property(GLOBAL APPEND PROPERTY CAVE_COMMON_LIBRARIES cave_${folder})
 endfunction()
 
+# cave_use_highway(FOLDER): cave_FOLDER holds Highway kernels (dynamic dispatch); with
+# CAVE_NOISE_STATIC_ONLY (the fuzz build) they are compiled for the static target only.
+function(cave_use_highway folder)
+  target_link_libraries(cave_${folder} PRIVATE hwy::hwy)
+  if(CAVE_NOISE_STATIC_ONLY)
+    target_compile_definitions(cave_${folder} PRIVATE HWY_COMPILE_ONLY_STATIC=1)
+  endif()
+endfunction()
+
 # Bottom to top, as in cmake/layers.cmake. One source a line.
 
 # Expected/Status, the convention for recoverable failures (base/expected.h): headers only.
@@ -40,12 +49,8 @@ cave_common_library(noise
   noise/prng.cpp
   noise/simplex_noise.cpp)
 
-# The SIMD noise kernel (noise_batch.cpp, dynamic dispatch) uses Highway, as does the
-# bias comparison (distribution/bias_batch.cpp) below.
-target_link_libraries(cave_noise PRIVATE hwy::hwy)
-if(CAVE_NOISE_STATIC_ONLY)
-  target_compile_definitions(cave_noise PRIVATE HWY_COMPILE_ONLY_STATIC=1)
-endif()
+# The SIMD noise kernel (noise_batch.cpp).
+cave_use_highway(noise)
 
 cave_common_library(mesh
   mesh/mesh_validation.cpp
@@ -62,10 +67,8 @@ cave_common_library(distribution
   distribution/bias_batch.cpp
   distribution/shape.cpp
   distribution/shape_distance_batch.cpp)
-target_link_libraries(cave_distribution PRIVATE hwy::hwy)
-if(CAVE_NOISE_STATIC_ONLY)
-  target_compile_definitions(cave_distribution PRIVATE HWY_COMPILE_ONLY_STATIC=1)
-endif()
+# The bias test and the shape distances over arrays (bias_batch.cpp, shape_distance_batch.cpp).
+cave_use_highway(distribution)
 
 cave_common_library(speleothem
   speleothem/speleothem_field.cpp

@@ -124,7 +124,7 @@ class WorldField {
     struct Candidate {
       const WorldPrimitive* prim;
       Aabb box;      // its bounds, as the primitive index holds them
-      double bound;  // <= Remap(distance) anywhere in the cell
+      double bound;  // <= RemapDistance(distance) anywhere in the cell
     };
     struct Formations {
       Aabb box;  // the chamber's bounds
@@ -151,8 +151,8 @@ class WorldField {
     std::vector<uint32_t> near;  // PrimitivesNear's answer on a miss
     // Per point of a call: its voxel, its entry (kEntries: outside the voxel range,
     // kEntries + 1: its cell collided with another in the call), its t, its formations
-    // (a range of `formations`); the points in entry order; per group its metres and
-    // voxel cube.
+    // (a range of `formations`); the points in entry order; per group its metres, voxel
+    // cube and t (`group`).
     std::vector<glm::ivec3> voxel;
     std::vector<uint16_t> slot;
     std::vector<double> gt;
@@ -160,8 +160,7 @@ class WorldField {
     std::array<uint32_t, kEntries> group_size{}, group_begin{}, group_fill{};
     std::vector<uint16_t> used_slots;           // the entries of this call's groups
     std::array<std::vector<double>, 10> group;  // x, y, z, cube lo, cube hi, t
-    std::vector<Aabb> gbox;
-    Entry spare;  // a collided point's entry
+    Entry spare;                                // a collided point's entry
   };
   void IsStoneAtLattice(const glm::dvec3* lattice, size_t n, uint8_t* stone,
                         PointScratch* scratch) const;

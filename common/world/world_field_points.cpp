@@ -85,12 +85,10 @@ void WorldField::EvaluateGroup(const PointScratch::Entry& e, const glm::dvec3* l
   // The group in structure-of-arrays form for LowerToShape: metres, voxel cube, t.
   std::array<std::vector<double>, 10>& g = s->group;
   for (std::vector<double>& a : g) a.resize(count);
-  s->gbox.resize(count);
   for (size_t k = 0; k < count; ++k) {
     const uint32_t i = points[k];
     const glm::dvec3 p = lattice[i] * voxel_size_;
     const Aabb box = VoxelBoxMetres(s->voxel[i], glm::ivec3(1), voxel_size_);
-    s->gbox[k] = box;
     g[0][k] = p.x;
     g[1][k] = p.y;
     g[2][k] = p.z;
@@ -107,14 +105,14 @@ void WorldField::EvaluateGroup(const PointScratch::Entry& e, const glm::dvec3* l
   for (const PointScratch::Candidate& c : e.candidates) {
     LowerToShape(c.prim->shape, c.prim->core, c.bound, c.box.lo, c.box.hi, pts, count, g[9].data());
   }
-  double* t = s->gt.data();
-  for (size_t k = 0; k < count; ++k) t[points[k]] = g[9][k];
   for (size_t k = 0; k < count; ++k) {
     const uint32_t i = points[k];
+    s->gt[i] = g[9][k];
     s->point_formations_begin[i] = static_cast<uint32_t>(s->formations.size());
-    if (t[i] < 1.0) {
+    if (g[9][k] < 1.0) {
+      const Aabb cube{{g[3][k], g[4][k], g[5][k]}, {g[6][k], g[7][k], g[8][k]}};
       for (const PointScratch::Formations& f : e.formations)
-        if (f.box.Intersects(s->gbox[k])) s->formations.push_back(f.field);
+        if (f.box.Intersects(cube)) s->formations.push_back(f.field);
     }
     s->point_formations_end[i] = static_cast<uint32_t>(s->formations.size());
   }
